@@ -1,4 +1,4 @@
-"""The `railsim` command line: `validate`, `rig`, `run`, `compare`, `track`, `contact`, `comfort`. Bad input exits 2 with one line on stderr."""
+"""The `railsim` command line: `validate`, `rig`, `run`, `compare`, `track`, `contact`, `comfort`, `modes`, `stability`. Bad input exits 2 with one line on stderr."""
 
 from __future__ import annotations
 
@@ -67,7 +67,50 @@ def _parser() -> argparse.ArgumentParser:
     comfort.add_argument("--wb", choices=("iso", "env"), default="iso",
                          help="vertical weighting: iso = Wb of ISO 2631-4 (default), env = the ENV 12299 form")
     comfort.add_argument("-o", "--output", type=Path, help="also write comfort.json and plots to this folder")
+
+    modes = commands.add_parser("modes", help="linearised eigenmodes of a vehicle at a speed: frequencies, damping, shapes")
+    modes.add_argument("file", type=Path, help="vehicle or scenario YAML")
+    modes.add_argument("--speed", help="running speed, e.g. '120 km/h' (default: the scenario's)")
+    modes.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
+    modes.add_argument("-o", "--output", type=Path, help="also write modes.json, modes.csv and mode-shape plots here")
+    _add_linearisation_options(modes)
+    _add_overrides(modes, "vehicle.secondary.lateral_damper='20 kN*s/m'")
+
+    stability = commands.add_parser("stability", help="root locus over speed and the linear (and nonlinear) critical speed")
+    stability.add_argument("file", type=Path, help="vehicle or scenario YAML")
+    stability.add_argument("--speeds", required=True, help="speed range, e.g. '20..100 m/s' or '100..400 km/h'")
+    stability.add_argument("--points", type=int, default=17, help="speeds in the range (default 17)")
+    stability.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
+    stability.add_argument("-o", "--output", type=Path, help="also write stability.json and the plots here")
+    stability.add_argument("--nonlinear", action="store_true",
+                           help="also find the nonlinear critical speed: a time simulation with a decreasing speed "
+                                "ramp from the top of the range after a lateral disturbance")
+    stability.add_argument("--ramp", default="1 m/s**2", help="deceleration of the speed ramp (default 1 m/s**2)")
+    stability.add_argument("--disturbance", default="5 mm", help="initial lateral offset of the wheelsets (default 5 mm)")
+    _add_linearisation_options(stability)
+    _add_overrides(stability, "vehicle.contact.conicity=0.3")
+    stability.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
+
+
+def _add_linearisation_options(parser) -> None:
+    parser.add_argument("--conicity-amplitude", default="3 mm",
+                        help="lateral amplitude for the equivalent conicity of the profiles (default 3 mm)")
+    parser.add_argument("--airspring-amplitude", default="2 mm",
+                        help="deflection amplitude at which the air springs' damping is linearised (default 2 mm)")
+    parser.add_argument("--airspring-frequency", default="1 Hz",
+                        help="frequency at which the air springs' damping is linearised (default 1 Hz)")
+    parser.add_argument("--max-frequency", default="30 Hz", help="list modes up to this frequency (default 30 Hz)")
+
+
+def _linearisation(arguments):
+    from railsim.modes import Linearisation
+    from railsim.modesjob import parse_quantity
+
+    how = Linearisation(parse_quantity(arguments.conicity_amplitude, "m", "--conicity-amplitude"),
+                        parse_quantity(arguments.airspring_amplitude, "m", "--airspring-amplitude"),
+                        parse_quantity(arguments.airspring_frequency, "Hz", "--airspring-frequency"))
+    return how, parse_quantity(arguments.max_frequency, "Hz", "--max-frequency")
 
 
 def _validate(arguments) -> int:
@@ -219,6 +262,67 @@ def _comfort(arguments) -> int:
     return 0
 
 
+def _modes(arguments) -> int:
+    import json
+
+    from railsim.modesjob import format_modes, parse_quantity, run_modes
+
+    how, max_frequency = _linearisation(arguments)
+    speed = None if arguments.speed is None else parse_quantity(arguments.speed, "m/s", "--speed")
+    summary = run_modes(arguments.file, speed, how, arguments.output, arguments.overrides, max_frequency)
+    if arguments.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(format_modes(summary))
+        if arguments.output is not None:
+            print(f"results in {arguments.output}/ (modes.json, modes.csv, mode_NN_<name>.png)")
+    return 0
+
+
+def _stability(arguments) -> int:
+    import json
+
+    from railsim.config import InputError
+    from railsim.modesjob import parse_quantity, parse_speed_range, run_stability
+
+    how, max_frequency = _linearisation(arguments)
+    speeds = parse_speed_range(arguments.speeds)
+    if arguments.points < 2:
+        raise InputError(f"--points: expected at least 2, got {arguments.points}")
+    nonlinear = None
+    if arguments.nonlinear:
+        nonlinear = {"deceleration": parse_quantity(arguments.ramp, "m/s^2", "--ramp"),
+                     "disturbance": parse_quantity(arguments.disturbance, "m", "--disturbance")}
+    summary = run_stability(arguments.file, speeds, arguments.points, how, arguments.output, arguments.overrides,
+                            max_frequency, nonlinear, progress=not arguments.no_progress)
+    if arguments.json:
+        print(json.dumps(summary, indent=2))
+        return 0
+    print(f"{'speed [m/s]':>11}  {'least damped mode':<32} {'frequency [Hz]':>14} {'damping ratio [%]':>18}")
+    for entry in summary["root_locus"]:
+        if entry["modes"]:
+            mode = entry["modes"][0]
+            print(f"{entry['speed_mps']:>11.2f}  {mode['name']:<32} {mode['frequency_hz']:>14.3f} "
+                  f"{100 * mode['damping_ratio']:>18.2f}")
+    critical = summary["linear_critical_speed_mps"]
+    if critical is None:
+        print(f"linear critical speed: not in {speeds[0]:.1f}..{speeds[1]:.1f} m/s" + (
+            f" ({summary['note']})" if "note" in summary else " (stable throughout)"))
+    else:
+        mode = summary["critical_mode"]
+        print(f"linear critical speed: {critical:.2f} m/s ({critical * 3.6:.1f} km/h), mode {mode['name']} "
+              f"at {mode['frequency_hz']:.2f} Hz")
+    if "nonlinear" in summary:
+        record = summary["nonlinear"]
+        value = record["nonlinear_critical_speed_mps"]
+        print("nonlinear critical speed: " + (f"{value:.2f} m/s ({value * 3.6:.1f} km/h)" if value is not None
+                                              else record.get("note", "not found")))
+    if arguments.output is not None:
+        print(f"results in {arguments.output}/ (stability.json, root_locus.png, root_locus_plane.png"
+              + (", speed_ramp.png)" if arguments.nonlinear else ")"))
+    return 0
+
+
 def main(argv=None) -> int:
     from railsim.config import InputError
 
@@ -228,7 +332,7 @@ def main(argv=None) -> int:
         parser.print_help()
         return 2
     handlers = {"validate": _validate, "rig": _rig, "run": _run, "compare": _compare, "track": _track,
-                "contact": _contact, "comfort": _comfort}
+                "contact": _contact, "comfort": _comfort, "modes": _modes, "stability": _stability}
     try:
         return handlers[arguments.command](arguments)
     except InputError as error:

@@ -51,17 +51,38 @@ def vehicle_parameters(spec) -> VehicleParameters:
 
 
 def contact_arrays(spec) -> ContactArrays:
+    """The wheel-rail contact arrays of a vehicle spec: its profile pair, or conical wheels."""
+    arrays = _contact_arrays(*_contact_key(spec))
+    if spec.contact.model == "conical":
+        return ContactArrays.conical(arrays, spec.contact.conicity, spec.geometry.wheel_radius)
+    return arrays
+
+
+def contact_table_of(spec):
+    """The contact geometry table of the vehicle's profile pair (cached per process)."""
+    return _contact_table(*_contact_key(spec))
+
+
+def contact_parameters(spec, creep_law: str | None = None) -> ContactParameters:
+    return ContactParameters(friction=spec.contact.friction, creep_law=creep_law or spec.contact.creep_law)
+
+
+def _contact_key(spec) -> tuple:
     c = spec.contact
-    return _contact_arrays(c.wheel_profile, c.rail_profile, c.gauge, c.flange_back, spec.geometry.wheel_radius,
-                           c.rail_inclination)
+    return c.wheel_profile, c.rail_profile, c.gauge, c.flange_back, spec.geometry.wheel_radius, c.rail_inclination
 
 
 @functools.lru_cache(maxsize=8)
-def _contact_arrays(wheel, rail, gauge, flange_back, radius, inclination) -> ContactArrays:
+def _contact_table(wheel, rail, gauge, flange_back, radius, inclination):
     """The contact table of a profile pair and layout, built once per process (about a second)."""
     layout = Layout(gauge=gauge, flange_back=flange_back, wheel_radius=radius, rail_inclination=math.atan(inclination))
     pair = WheelsetOnTrack(load(wheel, "wheel"), load(rail, "rail"), layout)
-    return ContactArrays.from_table(contact_table(pair, 0.012, 1e-4))
+    return contact_table(pair, 0.012, 1e-4)
+
+
+@functools.lru_cache(maxsize=8)
+def _contact_arrays(*key) -> ContactArrays:
+    return ContactArrays.from_table(_contact_table(*key))
 
 
 def rails_function(irregularities, ideal_until: float = 0.0, ramp: float = 50.0):
@@ -108,7 +129,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     started = time.perf_counter()
     params = vehicle_parameters(scenario.vehicle)
     arrays = contact_arrays(scenario.vehicle)
-    contact = ContactParameters(friction=scenario.vehicle.contact.friction, creep_law=scenario.vehicle.contact.creep_law)
+    contact = contact_parameters(scenario.vehicle)
     irregularities = build_irregularities(scenario.track)
     explicit = scenario.solver.integrator == "RK44"
     half_length = params.semi_bogie_distance + params.semi_wheelbase

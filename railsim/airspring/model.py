@@ -113,3 +113,48 @@ def loop_area(displacement, force):
     x = np.append(displacement, displacement[0])
     f = np.append(force, force[0])
     return float(np.sum(0.5 * (f[1:] + f[:-1]) * np.diff(x)))
+
+
+def equivalent_viscous_factor(exponent: float) -> float:
+    """c_eq / (C V^(beta-1)) for a damper C |v|^beta sign(v) under v = V sin(w t).
+
+    Equal energy per cycle (harmonic balance): c_eq V^2 T / 2 = C V^(beta+1) T <|sin|^(beta+1)>,
+    with <|sin|^n> = Gamma((n+1)/2) / (sqrt(pi) Gamma(n/2 + 1)); beta = 2 gives 8/(3 pi), beta = 1 gives 1.
+    """
+    from math import gamma, pi, sqrt
+
+    n = exponent + 1.0
+    return 2.0 * gamma((n + 1) / 2) / (sqrt(pi) * gamma(n / 2 + 1))
+
+
+def equivalent_linear(p: AirSpringParameters, amplitude: float, frequency: float,
+                      iterations: int = 50) -> AirSpringParameters:
+    """The air spring linearised for a harmonic deflection of ``amplitude`` (m) at ``frequency`` (Hz).
+
+    * Orifice: C_zb |w_s'|^beta sign(w_s') becomes c_eq w_s' with c_eq from equal dissipation per
+      cycle at the air mass's own velocity amplitude, which follows from the linearised branch
+      w_s / z = K_vz / (K_vz - M w^2 + i w c_eq) (a fixed point, found by iteration).
+    * Haupt & Sedlan: its damper c_h / (|x'| + zeta) gets the cycle mean |x'| = (2/pi) w amplitude,
+      i.e. zeta becomes zeta + 2 w amplitude / pi (in all directions alike).
+    The air mass, stiffnesses and the horizontal Maxwell element are linear already.
+    """
+    from dataclasses import replace
+
+    omega = 2.0 * np.pi * frequency
+    changes = {}
+    if p.has_air_mass:
+        factor = equivalent_viscous_factor(p.orifice_exponent)
+        velocity = omega * amplitude
+        for _ in range(iterations):
+            c_eq = factor * p.orifice_damping * velocity ** (p.orifice_exponent - 1.0)
+            ratio = abs(p.volume_stiffness_z / (p.volume_stiffness_z - p.air_mass * omega**2 + 1j * omega * c_eq))
+            updated = omega * amplitude * ratio
+            if abs(updated - velocity) <= 1e-12 + 1e-10 * velocity:
+                break
+            velocity = 0.5 * (velocity + updated)  # damped: the map can oscillate near resonance
+        changes.update(orifice_exponent=1.0,
+                       orifice_damping=factor * p.orifice_damping * velocity ** (p.orifice_exponent - 1.0))
+    if p.haupt_sedlan is not None:
+        hs = p.haupt_sedlan
+        changes["haupt_sedlan"] = HauptSedlan(hs.stiffness, hs.damping, hs.zeta + 2.0 * omega * amplitude / np.pi)
+    return replace(p, **changes)

@@ -381,7 +381,17 @@ class ContactInput(Strict):
     gauge: Quantity("m", gt=1.0, lt=1.8) = 1.435
     flange_back: Quantity("m", gt=1.0, lt=1.7) = 1.360
     friction: float = Field(0.3, gt=0, le=1.0)
-    creep_law: Literal["kalker_she", "fastsim", "polach"] = "kalker_she"
+    creep_law: Literal["kalker_she", "fastsim", "polach", "linear"] = "kalker_she"
+    # 'profiles': the tabulated contact of the profile pair; 'conical': conical wheels of the given
+    # conicity on knife-edge rails, with the pair's Hertz and Kalker data at the centre (linear theory)
+    model: Literal["profiles", "conical"] = "profiles"
+    conicity: float | None = Field(None, gt=0, le=1.0)
+
+    @model_validator(mode="after")
+    def _conicity_for_cones(self):
+        if (self.model == "conical") != (self.conicity is not None):
+            raise ValueError("give conicity for model conical, and only for it")
+        return self
 
 
 class VehicleInput(Strict):

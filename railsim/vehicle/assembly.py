@@ -139,10 +139,37 @@ def _maxwell_damper(mbs, marker_bogie, marker_carbody, damping: float, stiffness
     return item
 
 
+def _gyroscopic_torque(mbs, body: dict, axial_inertia: float, spin: float) -> None:
+    """The gyroscopic moment of a spin-free wheelset body's nominal spin: I_yy Omega (a x omega).
+
+    A body that spins at Omega about its axle a gains d(I_yy Omega a)/dt = I_yy Omega (omega x a)
+    from its frame's rotation omega (roll and yaw); the load adds the reaction, so that the
+    spin-free body moves as the spinning one does.
+    """
+    node = body["node"]
+    rotation_t, omega_t = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.AngularVelocity
+    get = mbs.GetNodeOutput
+    factor = axial_inertia * spin
+
+    def torque(mbs_, t, load):
+        r = get(node, rotation_t)
+        ax, ay, az = r[1], r[4], r[7]  # the body's y axis (the axle) in global coordinates
+        wx, wy, wz = get(node, omega_t)
+        return [factor * (ay * wz - az * wy), factor * (az * wx - ax * wz), factor * (ax * wy - ay * wx)]
+
+    marker = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=body["body"], localPosition=[0.0, 0.0, 0.0]))
+    mbs.AddLoad(ii.LoadTorqueVector(markerNumber=marker, loadVector=[0, 0, 0], bodyFixed=False,
+                                    loadVectorUserFunction=torque))
+
+
 def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactParameters, speed: float,
                   rails_at=None, explicit: bool = True, comfort_offset: float = 1.0, x0: float = 0.0,
-                  builtin_contact: tuple | None = None, frames=None) -> VehicleModel:
+                  builtin_contact: tuple | None = None, frames=None, spin: bool = True) -> VehicleModel:
     """The car with its centre at x = x0 on the track, moving at ``speed``.
+
+    ``spin=False`` builds spin-free wheelset bodies (their frames do not turn with the wheels; the
+    contact adds the rolling speed / r0, and a load the gyroscopic moment of that spin): the form
+    that linearisation needs, since a spinning body's rotation coordinates never come to rest.
 
     ``builtin_contact`` = (lateral stiffness, vertical stiffness, damping) per wheelset replaces the
     wheel-rail elements by built-in linear springs to the ground (a skeleton for benchmarks).
@@ -165,8 +192,11 @@ def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactP
         bogies.append(bogie)
         primary_load = (carbody_share + p.bogie.mass * GRAVITY) / 4  # per axlebox
         for k, dx in enumerate((a, -a)):
-            ws = _add_body(mbs, p.wheelset, (x0 + xb + dx, 0, wheelset_z), v, (0, speed / r0, 0), explicit)
+            ws = _add_body(mbs, p.wheelset, (x0 + xb + dx, 0, wheelset_z), v, (0, speed / r0 if spin else 0.0, 0),
+                           explicit)
             wheelsets.append(ws)
+            if not spin:
+                _gyroscopic_torque(mbs, ws, p.wheelset.inertia[1], speed / r0)
             kx, ky, kz = p.primary_stiffness
             cx, cy, cz = p.primary_damping
             for side in (1.0, -1.0):
@@ -181,7 +211,8 @@ def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactP
                     offset=[0.0, 0.0, -gap - primary_load / kz, 0, 0, 0])), AXLE_JOINT_AXES))  # pushes the wheelset down
             if builtin_contact is None:
                 elements.append(WheelRailElement(mbs, ws["body"], ws["node"], arrays, contact, height=r0,
-                                                 rails_at=rails_at, name=f"wheelset{2 * i + k + 1}", frames=frames))
+                                                 rails_at=rails_at, name=f"wheelset{2 * i + k + 1}", frames=frames,
+                                                 nominal_spin=0.0 if spin else speed / r0))
             else:
                 ky, kz, c = builtin_contact
                 ground = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=mbs.AddObject(ii.ObjectGround()),

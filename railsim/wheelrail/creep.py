@@ -140,6 +140,6 @@ def polach(xi, eta, phi, a, b, normal_force, friction, shear_modulus, coefficien
     return fx, fy
 
 
-CREEP_LAWS = ("kalker_she", "fastsim", "polach")
+CREEP_LAWS = ("kalker_she", "fastsim", "polach", "linear")
 __all__ = ["kalker_coefficients", "linear_forces", "shen_hedrick_elkins", "fastsim", "polach", "CREEP_LAWS",
            "KALKER_TABLE_SOURCE"]

@@ -42,11 +42,14 @@ class WheelRailElement:
     ``rails_at(s)`` gives the rails' displacements (irregularities) at arc length s; ``frames``
     (an object with locate(x, y, s_guess) and frame(s), e.g. railsim.track.TrackFrames) gives the
     track frame for curved and canted track. Without frames the track is the global x axis.
+    ``nominal_spin`` (rad/s) is added to the body's spin about its axle in the contact kinematics:
+    a spin-free wheelset body (for linearisation) then rolls as if it turned at speed / r0.
     """
 
     def __init__(self, mbs, body: int, node: int, arrays: ContactArrays, parameters: ContactParameters,
-                 height: float, rails_at=None, name: str = "wheelset", frames=None):
+                 height: float, rails_at=None, name: str = "wheelset", frames=None, nominal_spin: float = 0.0):
         self.arrays, self.parameters, self.height = arrays, parameters, height
+        self.nominal_spin = nominal_spin
         self.rails_at = rails_at or (lambda x: (0.0, 0.0, 0.0, 0.0))
         self.node = node
         self.name = name
@@ -86,6 +89,9 @@ class WheelRailElement:
 
     def _forces(self, position, rotation, velocity, omega):
         """Global force and torque on the wheelset, evaluated in the track frame at its position."""
+        if self.nominal_spin:
+            spin = self.nominal_spin
+            omega = [omega[k] + spin * rotation[k][1] for k in range(3)]
         if self.frames is None:
             relative = (position[0], position[1], position[2] - self.height)
             return wheelset_forces(self.arrays, self.parameters, relative, rotation, velocity, omega,
@@ -103,6 +109,10 @@ class WheelRailElement:
             self.arrays, self.parameters, (0.0, local[1], local[2] - self.height), local_rotation,
             _transpose_times(axes, velocity), _transpose_times(axes, omega), self.rails_at(s))
         return _times(axes, force), _times(axes, torque), details
+
+    def invalidate(self) -> None:
+        """Forget the cached evaluation (its key holds time, position and velocity only)."""
+        self._key = None
 
     def details_at(self, mbs) -> list:
         """Per-wheel quantities (normal and creep forces, creepages, Y and Q in the track frame) now."""

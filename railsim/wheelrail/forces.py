@@ -77,6 +77,31 @@ class ContactArrays:
         return cls(table.y[keep], table.z[keep], table.roll[keep], modulus=modulus, shear_modulus=shear, nu=nu,
                    **arrays)
 
+    @classmethod
+    def conical(cls, base: "ContactArrays", conicity: float, radius: float | None = None,
+                half_distance: float | None = None) -> "ContactArrays":
+        """Conical wheels on knife-edge rails with the Hertz and Kalker data of ``base`` at its centre.
+
+        The linearised contact of Wickens' and Kalker's linear theory: rolling radii r0 +- conicity*y
+        (left grows as the wheelset shifts left), the contact points stay on the rails at +-b
+        (``half_distance``, default the base table's centred value; r0 = ``radius``, default its
+        centred rolling radius), contact angle zero, and the
+        wheelset rolls by conicity*y/b. Every column is linear in y, so a two-row table is exact.
+        """
+        i, w = base.lookup(0.0)
+        centre = {name: (1 - w) * getattr(base, name)[:, i] + w * getattr(base, name)[:, i + 1]
+                  for name in cls.PACKED}
+        b = float(np.mean(centre["offset"])) if half_distance is None else half_distance
+        r0 = float(np.mean(centre["radius"])) if radius is None else radius
+        y = np.array([-0.02, 0.02])
+        side = np.array([[1.0], [-1.0]])
+        columns = {name: np.repeat(np.mean(centre[name]) * np.ones((2, 1)), 2, axis=1) for name in cls.PACKED}
+        columns["offset"] = b - side * y
+        columns["radius"] = r0 + side * conicity * y
+        columns["angle"] = np.zeros((2, 2))
+        return cls(y, np.zeros(2), conicity * y / b, modulus=base.modulus, shear_modulus=base.shear_modulus,
+                   nu=base.nu, **columns)
+
     # columns of `packed`, per side: one interpolation serves all of them
     PACKED = ("offset", "radius", "angle", "hertz_k", "a1", "b1", "c11", "c22", "c23", "c33")
 
@@ -104,7 +129,7 @@ class ContactArrays:
 @dataclass(frozen=True)
 class ContactParameters:
     friction: float = 0.3
-    creep_law: str = "kalker_she"  # 'kalker_she', 'fastsim' or 'polach'
+    creep_law: str = "kalker_she"  # 'kalker_she', 'fastsim', 'polach' or 'linear'
     normal_damping: float = 1e5  # N s/m along the normal, for numerical stability (small)
     minimum_speed: float = 0.5  # m/s: creepages are referred to max(|V|, this)
 
@@ -169,6 +194,9 @@ def wheelset_forces(arrays: ContactArrays, params: ContactParameters, position, 
 
 def creep_forces(params: ContactParameters, xi, eta, spin, a, b, normal_force, shear_modulus, coefficients):
     law = params.creep_law
+    if law == "linear":  # Kalker's linear theory, unsaturated (for linear stability analysis)
+        fx, fy, _ = creep.linear_forces(xi, eta, spin, a, b, shear_modulus, coefficients)
+        return fx, fy
     if law == "kalker_she":
         fx, fy, _ = creep.linear_forces(xi, eta, spin, a, b, shear_modulus, coefficients)
         return creep.shen_hedrick_elkins(float(fx), float(fy), normal_force, params.friction)

@@ -1,0 +1,201 @@
+"""The `railsim modes` and `railsim stability` jobs: linearised modes, root locus, critical speeds.
+
+Reads a vehicle or scenario YAML through railsim.config, drives railsim.modes, writes through
+railsim.results and railsim.report.modes.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from railsim import modes, results
+from railsim.config import InputError, load_variants
+from railsim.units import to_si
+
+HUNTING_THRESHOLD = 0.5e-3  # m: a wheelset lateral amplitude below this counts as no hunting
+
+
+def load_vehicles(path, overrides=()) -> list:
+    """[(variant name, VehicleInput, the scenario's speed or None)] of a vehicle or scenario file."""
+    found = []
+    for variant in load_variants(path, overrides):
+        spec = variant.spec
+        if hasattr(spec, "scenario"):
+            found.append((variant.name, spec.scenario.vehicle, spec.scenario.speed))
+        elif hasattr(spec, "vehicle"):
+            found.append((variant.name, spec.vehicle, None))
+        else:
+            raise InputError(f"{path}:1: expected a vehicle or a scenario file (top-level key 'vehicle' or 'scenario')")
+    return found
+
+
+def load_vehicle(path, overrides=()):
+    """(VehicleInput, the scenario's speed or None) of a vehicle or scenario file with one variant."""
+    found = load_vehicles(path, overrides)
+    if len(found) != 1:
+        raise InputError(f"{path}:1: has {len(found)} variants; stability takes one vehicle "
+                         "(a file without variants, or choose with --set)")
+    return found[0][1:]
+
+
+def parse_quantity(text: str, unit: str, option: str, positive: bool = True) -> float:
+    try:
+        value = to_si(text, unit)
+    except Exception:
+        raise InputError(f"{option}: expected a quantity in {unit} (e.g. '3 mm' or '30 m/s'), got {text!r}") from None
+    if positive and not value > 0:
+        raise InputError(f"{option}: expected a value > 0, got {text!r}")
+    return value
+
+
+def parse_speed_range(text: str) -> tuple[float, float]:
+    """'20..100 m/s' or '72..360 km/h' -> (start, stop) in m/s."""
+    match = re.fullmatch(r"\s*([0-9.eE+-]+)\s*\.\.\s*([0-9.eE+-]+)\s*(.*)", str(text))
+    if not match:
+        raise InputError(f"--speeds: expected 'START..STOP UNIT', e.g. '20..100 m/s', got {text!r}")
+    unit = match.group(3).strip() or "m/s"
+    start = parse_quantity(f"{match.group(1)} {unit}", "m/s", "--speeds")
+    stop = parse_quantity(f"{match.group(2)} {unit}", "m/s", "--speeds")
+    if not stop > start:
+        raise InputError(f"--speeds: expected STOP > START, got {text!r}")
+    return start, stop
+
+
+def _linearisation_record(how: modes.Linearisation, conicity: float) -> dict:
+    return {"conicity_amplitude_m": how.conicity_amplitude, "equivalent_conicity": conicity,
+            "creep": "Kalker linear theory", "airspring_amplitude_m": how.airspring_amplitude,
+            "airspring_frequency_hz": how.airspring_frequency,
+            "airspring": "air mass a state; orifice and Haupt & Sedlan damping by harmonic balance at the amplitude"}
+
+
+def run_modes(path, speed: float | None, how: modes.Linearisation, output_dir=None, overrides=(),
+              max_frequency: float = 30.0) -> dict:
+    """Modes of the file's vehicle; with variants, of each ({"variants": [...]}, one folder each)."""
+    vehicles = load_vehicles(path, overrides)
+    summaries = []
+    for name, spec, scenario_speed in vehicles:
+        chosen = speed if speed is not None else scenario_speed
+        if chosen is None:
+            raise InputError(f"{path}: a vehicle file has no speed; give --speed (creep forces depend on it)")
+        folder = None if output_dir is None else Path(output_dir) / (name if len(vehicles) > 1 else "")
+        summary = _vehicle_modes(spec, chosen, how, folder, max_frequency)
+        summaries.append({"variant": name, **summary} if len(vehicles) > 1 else summary)
+    if len(summaries) == 1:
+        return summaries[0]
+    combined = {"variants": summaries}
+    if output_dir is not None:
+        results.write_json(Path(output_dir) / "modes.json", combined)
+    return combined
+
+
+def _vehicle_modes(spec, speed, how, output, max_frequency) -> dict:
+    found, system, conicity = modes.vehicle_modes(spec, speed, how, max_frequency)
+    summary = {"vehicle": spec.name, "speed_mps": speed, "linearisation": _linearisation_record(how, conicity),
+               "states": {"ode2": system.n2, "ode1": system.n1}, "static_residual_n": system.residual,
+               "max_frequency_hz": max_frequency,
+               "unstable_real_eigenvalues": int(np.count_nonzero(modes.real_eigenvalues(system) > 1e-3)),  # 1/s
+               "modes": [m.as_dict() for m in found]}
+    if output is not None:
+        from railsim.report.modes import plot_mode_shapes
+
+        results.write_csv(output / "modes.csv", ("name", "frequency_hz", "damping_ratio", "damped_frequency_hz"),
+                          [[m.name, m.frequency_hz, m.damping_ratio, m.damped_frequency_hz] for m in found])
+        plot_mode_shapes(found, system, spec, output)
+        results.write_json(output / "modes.json", summary)
+    return summary
+
+
+def format_modes(summary: dict) -> str:
+    if "variants" in summary:
+        return "\n\n".join(f"variant {entry['variant']}:\n" + format_modes(entry) for entry in summary["variants"])
+    lines = [f"{summary['vehicle'] or 'vehicle'} at {summary['speed_mps']:.2f} m/s "
+             f"({summary['speed_mps'] * 3.6:.1f} km/h), equivalent conicity "
+             f"{summary['linearisation']['equivalent_conicity']:.3f}",
+             f"{'#':>3}  {'mode':<32} {'frequency [Hz]':>14} {'damping ratio [%]':>18}"]
+    for k, mode in enumerate(summary["modes"], 1):
+        lines.append(f"{k:>3}  {mode['name']:<32} {mode['frequency_hz']:>14.3f} {100 * mode['damping_ratio']:>18.2f}")
+    if summary["unstable_real_eigenvalues"]:
+        lines.append(f"warning: {summary['unstable_real_eigenvalues']} real eigenvalue(s) > 0 (divergent motion)")
+    return "\n".join(lines)
+
+
+def run_stability(path, speed_range, points: int, how: modes.Linearisation, output_dir=None, overrides=(),
+                  max_frequency: float = 30.0, nonlinear: dict | None = None, progress: bool = True) -> dict:
+    spec, _ = load_vehicle(path, overrides)
+    start, stop = speed_range
+    speeds = list(np.linspace(start, stop, points))
+    locus = []
+    bar = tqdm(total=points, unit="speed", disable=None if progress else True, leave=False,
+               desc="root locus")
+
+    def least_damping(speed, record=False):
+        found, _, conicity = modes.vehicle_modes(spec, speed, how, max_frequency)
+        if record:
+            locus.append({"speed_mps": speed, "modes": [m.as_dict() for m in modes.least_damped(found, len(found))],
+                          "conicity": conicity})
+            bar.update(1)
+        return min((m.damping_ratio for m in found), default=math.inf)
+
+    grid = [least_damping(v, record=True) for v in speeds]
+    bar.close()
+    critical = None
+    for k in range(len(speeds) - 1):
+        if grid[k] > 0 >= grid[k + 1]:
+            critical, _ = modes.critical_speed(least_damping, [speeds[k], speeds[k + 1]], tolerance=0.01 * (stop - start) / points)
+            break
+    critical_mode = None
+    if critical is not None:
+        found, _, _ = modes.vehicle_modes(spec, critical, how, max_frequency)
+        critical_mode = modes.least_damped(found, 1)[0].as_dict()
+    summary = {"vehicle": spec.name, "speeds_mps": speeds, "linearisation": _linearisation_record(how, locus[0]["conicity"]),
+               "root_locus": locus, "linear_critical_speed_mps": critical, "critical_mode": critical_mode}
+    if grid[0] <= 0:
+        summary["note"] = "already unstable at the lowest speed of the range"
+    if nonlinear is not None:
+        summary["nonlinear"] = nonlinear_critical_speed(spec, stop, progress=progress, **nonlinear)
+    if output_dir is not None:
+        from railsim.report.modes import plot_root_locus, plot_ramp
+
+        output = Path(output_dir)
+        plot_root_locus(summary, output)
+        if nonlinear is not None:
+            plot_ramp(summary["nonlinear"], output)
+            summary["nonlinear"] = {k: v for k, v in summary["nonlinear"].items() if k != "trace"}
+        results.write_json(output / "stability.json", summary)
+    elif nonlinear is not None:
+        summary["nonlinear"] = {k: v for k, v in summary["nonlinear"].items() if k != "trace"}
+    return summary
+
+
+def nonlinear_critical_speed(spec, start_speed: float, deceleration: float = 1.0, end_speed: float | None = None,
+                             disturbance: float = 0.005, progress: bool = True) -> dict:
+    """Nonlinear critical speed: ideal straight track, all wheelsets offset by ``disturbance``, then a
+    constant deceleration from ``start_speed``; the speed at which the hunting limit cycle (wheelset
+    lateral amplitude over HUNTING_THRESHOLD) last persists while slowing down.
+
+    Uses the vehicle's own contact (profiles) and creep law, with spinning wheelsets.
+    """
+    end_speed = 0.3 * start_speed if end_speed is None else end_speed
+    duration = (start_speed - end_speed) / deceleration
+    time, lateral, speed = modes.lateral_response(spec, start_speed, disturbance, duration, deceleration=deceleration,
+                                                  progress=progress)
+    amplitude = np.max(np.abs(lateral), axis=1)
+    window = 0.5  # s, about two hunting periods
+    edges = np.arange(time[0], time[-1] + 1e-9, window)
+    envelope = [float(np.max(amplitude[(time >= a) & (time < b)], initial=0.0)) for a, b in zip(edges, edges[1:])]
+    speeds_at = [float(np.interp(0.5 * (a + b), time, speed)) for a, b in zip(edges, edges[1:])]
+    hunting = [k for k, value in enumerate(envelope) if value > HUNTING_THRESHOLD and edges[k] > 2.0]
+    critical = speeds_at[hunting[-1]] if hunting and hunting[-1] < len(envelope) - 1 else None
+    record = {"start_speed_mps": start_speed, "end_speed_mps": float(speed[-1]), "deceleration_mps2": deceleration,
+              "disturbance_m": disturbance, "threshold_m": HUNTING_THRESHOLD, "nonlinear_critical_speed_mps": critical,
+              "trace": {"time_s": time, "speed_mps": speed, "lateral_m": lateral}}
+    if not hunting:
+        record["note"] = "no sustained hunting after the disturbance at the start speed"
+    elif critical is None:
+        record["note"] = "still hunting at the end speed: the nonlinear critical speed is below it"
+    return record

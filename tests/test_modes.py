@@ -1,0 +1,233 @@
+"""Linearised modes and stability: closed forms, the BM1 vehicle, and a root locus against time simulation."""
+
+import json
+import math
+from dataclasses import replace
+
+import exudyn as exu
+import exudyn.itemInterface as ii
+import numpy as np
+import pytest
+
+from railsim import modes
+from railsim.airspring import AirSpringParameters, model, reference
+from railsim.airspring.connector import AirSpringConnector
+from railsim.cli import main
+from railsim.config import load_variants
+from tests.conftest import ROOT
+
+
+def _point_masses(masses, springs, dampers):
+    """A chain ground - k0 - m0 - k1 - m1 ... along z (point masses), dampers alike."""
+    system = exu.SystemContainer()
+    mbs = system.AddSystem()
+    ground = mbs.AddMarker(ii.MarkerBodyPosition(bodyNumber=mbs.AddObject(ii.ObjectGround()), localPosition=[0, 0, 0]))
+    previous, nodes = ground, {}
+    for k, (m, spring, damper) in enumerate(zip(masses, springs, dampers)):
+        node = mbs.AddNode(ii.NodePoint(referenceCoordinates=[0, 0, k + 1.0]))
+        body = mbs.AddObject(ii.MassPoint(nodeNumber=node, mass=m))
+        marker = mbs.AddMarker(ii.MarkerBodyPosition(bodyNumber=body, localPosition=[0, 0, 0]))
+        mbs.AddObject(ii.CartesianSpringDamper(markerNumbers=[previous, marker], stiffness=[0, 0, spring],
+                                               damping=[0, 0, damper], offset=[0, 0, 1.0]))
+        previous, nodes[f"mass{k}"] = marker, node
+    mbs.Assemble()
+    return mbs, nodes
+
+
+def test_single_mass_on_a_spring_and_damper():
+    m, k, c = 12.0, 3.0e4, 60.0
+    mbs, nodes = _point_masses([m], [k], [c])
+    found = modes.eigenmodes(modes.linearise(mbs, modes.body_labels(mbs, nodes)))
+    assert len(found) == 1  # x and y are free: zero eigenvalues, not modes
+    (mode,) = found
+    assert mode.frequency_hz == pytest.approx(math.sqrt(k / m) / (2 * math.pi), rel=1e-6)
+    assert mode.damping_ratio == pytest.approx(c / (2 * math.sqrt(k * m)), rel=1e-5)
+    assert mode.name == "mass0 vertical"
+
+
+def test_two_mass_chain_against_the_closed_form():
+    # m1 m2 w^4 - (m1 k2 + m2 (k1 + k2)) w^2 + k1 k2 = 0
+    m1, m2, k1, k2 = 100.0, 40.0, 2.0e5, 5.0e4
+    mbs, nodes = _point_masses([m1, m2], [k1, k2], [0.0, 0.0])
+    found = modes.eigenmodes(modes.linearise(mbs, modes.body_labels(mbs, nodes)))
+    b = m1 * k2 + m2 * (k1 + k2)
+    roots = np.sort([(b - s * math.sqrt(b * b - 4 * m1 * m2 * k1 * k2)) / (2 * m1 * m2) for s in (1, -1)])
+    assert [m.frequency_hz for m in found] == pytest.approx(np.sqrt(roots) / (2 * math.pi), rel=1e-6)
+    assert all(abs(m.damping_ratio) < 1e-6 for m in found)
+    # the first mode moves both masses in phase, the second against each other
+    assert (found[0].shape[2] * np.conj(found[0].shape[5])).real > 0
+    assert (found[1].shape[2] * np.conj(found[1].shape[5])).real < 0
+
+
+def test_mass_on_a_linear_air_spring_keeps_the_air_mass_as_a_state():
+    # body m on the linear pneumatic spring: m s^2 + K(s) = 0, K(s) = K_ez + K_vz b / (K_vz + b),
+    # b = M s^2 + C s, i.e. (m s^2 + K_ez)(K_vz + b) + K_vz b = 0: a quartic, two oscillatory pairs
+    p = AirSpringParameters(air_mass=198.385, elastic_stiffness_z=461.629e3, volume_stiffness_z=351.185e3,
+                            orifice_damping=4.0e3, orifice_exponent=1.0)
+    m = 11000.0
+    system = exu.SystemContainer()
+    mbs = system.AddSystem()
+    ground = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=mbs.AddObject(ii.ObjectGround()), localPosition=[0, 0, 0]))
+    node = mbs.AddNode(ii.NodeRigidBodyRotVecLG(referenceCoordinates=[0, 0, 0.25, 0, 0, 0]))
+    body = mbs.AddObject(ii.ObjectRigidBody(nodeNumber=node, mass=m, inertia=[1e3, 1e3, 1e3, 0, 0, 0]))
+    top = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=body, localPosition=[0, 0, 0]))
+    AirSpringConnector(mbs, ground, top, p, 0.25, 0.0)
+    mbs.Assemble()
+    linear = modes.linearise(mbs, modes.body_labels(mbs, {"body": node}))
+    assert linear.n1 == 7  # the connector's internal states; w_s and w_s' carry the air mass
+    found = modes.eigenmodes(linear)
+    M, C, ke, kv = p.air_mass, p.orifice_damping, p.elastic_stiffness_z, p.volume_stiffness_z
+    quartic = np.polymul([m, 0, ke], [M, C, kv]) + np.array([0, 0, kv * M, kv * C, 0])
+    exact = sorted((r for r in np.roots(quartic) if r.imag > 0), key=abs)
+    assert [m_.frequency_hz for m_ in found] == pytest.approx([abs(r) / (2 * math.pi) for r in exact], rel=1e-5)
+    assert [m_.damping_ratio for m_ in found] == pytest.approx([-r.real / abs(r) for r in exact], rel=1e-4)
+
+
+def test_harmonic_balance_of_the_air_spring_matches_the_nonlinear_first_harmonic(identified):
+    # the orifice law linearised at the air mass's velocity amplitude against the first harmonic of the
+    # nonlinear spring (scipy): the describing function neglects only higher harmonics
+    assert model.equivalent_viscous_factor(2.0) == pytest.approx(8 / (3 * math.pi), rel=1e-12)
+    assert model.equivalent_viscous_factor(1.0) == pytest.approx(1.0, rel=1e-12)
+    spring = identified.without_haupt_sedlan()
+    for frequency, amplitude in ((1.0, 0.01), (3.0, 0.01), (5.0, 0.002), (5.0, 0.01), (8.0, 0.002)):
+        t, z, force = reference.vertical_response(spring, amplitude, frequency, cycles=30, samples_per_cycle=200)
+        window = slice(20 * 200, None)
+        k, phi = model.dynamic_stiffness_and_loss_angle(t[window], force[window], z[window], frequency)
+        linear = model.linear_complex_stiffness(frequency, model.equivalent_linear(spring, amplitude, frequency))
+        assert abs(linear) == pytest.approx(k, rel=0.02)
+        assert np.degrees(np.angle(linear)) == pytest.approx(phi, abs=1.0)
+
+
+@pytest.fixture(scope="module")
+def bm1():
+    (variant,) = load_variants(ROOT / "vehicles" / "manchester_bm1.yaml")
+    spec = variant.spec.vehicle
+    found, system, conicity = modes.vehicle_modes(spec, 30.0)
+    return spec, found, system, conicity
+
+
+def _named(found, name):
+    matches = [m for m in found if m.name == name]
+    assert matches, f"no mode named {name!r} in {[m.name for m in found]}"
+    return matches[0]
+
+
+def _energy_share(mode, system, dofs, bodies=None):
+    table = modes.energies(mode, system)
+    total = sum(table.values())
+    return sum(v for (body, dof), v in table.items() if dof in dofs and (bodies is None or body in bodies)) / total
+
+
+def test_bm1_carbody_bounce_against_the_series_spring_estimate(bm1):
+    spec, found, system, _ = bm1
+    assert system.residual < 1e-3  # N: the model starts at its static equilibrium
+    # per car corner: the secondary spring in series with the two primary springs of that bogie side
+    k_corner = 1 / (1 / spec.secondary.linear.stiffness[2] + 1 / (2 * spec.primary.stiffness[2]))
+    estimate = math.sqrt(4 * k_corner / spec.carbody.mass) / (2 * math.pi)  # 1.076 Hz
+    assert _named(found, "carbody bounce").frequency_hz == pytest.approx(estimate, rel=0.10)
+
+
+def test_bm1_modes_have_the_symmetry_of_the_vehicle(bm1):
+    _, found, system, _ = bm1
+    vertical, lateral = (0, 2, 4), (1, 3, 5)
+    for name in ("carbody bounce", "carbody pitch", "bogie bounce (in phase)", "bogie bounce (anti-phase)"):
+        assert _energy_share(_named(found, name), system, lateral) < 1e-6, name
+    for name in ("carbody lower sway", "carbody upper sway", "carbody yaw", "bogie hunting (in phase)"):
+        assert _energy_share(_named(found, name), system, vertical) < 1e-6, name
+    # fore-aft symmetry: bounce lifts both bogies alike, pitch lifts one and lowers the other
+    for name, sign in (("carbody bounce", 1.0), ("carbody pitch", -1.0)):
+        mode = _named(found, name)
+        front = mode.shape[system.labels.index(("bogie1", 2))]
+        rear = mode.shape[system.labels.index(("bogie2", 2))]
+        assert (rear / front).real == pytest.approx(sign, rel=0.02), name
+    # left-right: the carbody yaw moves the bogies laterally in opposite directions
+    yaw = _named(found, "carbody yaw")
+    front = yaw.shape[system.labels.index(("bogie1", 1))]
+    rear = yaw.shape[system.labels.index(("bogie2", 1))]
+    assert (rear / front).real == pytest.approx(-1.0, rel=0.05)
+    # the lower sway rolls about a point below the centre of gravity, the upper one above it
+    for name, below in (("carbody lower sway", True), ("carbody upper sway", False)):
+        mode = _named(found, name)
+        centre = (mode.shape[system.labels.index(("carbody", 1))] / mode.shape[system.labels.index(("carbody", 3))]).real
+        assert (centre < 0) == below, name
+
+
+@pytest.mark.slow
+def test_root_locus_critical_speed_matches_time_simulation():
+    # BM1 on conical wheels (conicity 0.2, Kalker linear creep): the least damped root crosses zero at
+    # the linear critical speed; a time simulation of the full model (spinning wheelsets) after a
+    # 1 mm offset of all wheelsets decays 3 % below it and grows 3 % above it
+    (variant,) = load_variants(ROOT / "vehicles" / "manchester_bm1.yaml",
+                               ["vehicle.contact.model=conical", "vehicle.contact.conicity=0.2",
+                                "vehicle.contact.creep_law=linear"])
+    spec = variant.spec.vehicle
+
+    def least(speed):
+        found, _, _ = modes.vehicle_modes(spec, speed)
+        return modes.least_damped(found, 1)[0].damping_ratio
+
+    critical, _ = modes.critical_speed(least, [50.0, 70.0, 90.0, 110.0], tolerance=0.05)
+    assert critical is not None and 60.0 < critical < 110.0
+    growth = {}
+    for factor in (0.97, 1.03):
+        t, lateral, _ = modes.lateral_response(spec, factor * critical, 0.001, 5.0)
+        keep = t > 1.0
+        growth[factor] = modes.envelope_growth(t[keep], lateral[keep, 0], 0.5)
+    assert growth[0.97] < -0.05 and growth[1.03] > 0.05
+
+
+def test_reservoir_lowers_the_irico_carbody_bounce():
+    # the carbody on four physical-route air springs (reservoir 0, 40, 80 L): a bigger reservoir makes
+    # the spring softer, so the bounce frequency falls; each against the series-spring estimate with the
+    # air spring's linearised complex stiffness (pneumatic branch closed form plus the Haupt & Sedlan
+    # spring-damper pair) at that frequency: the fixed point f = sqrt(4 Re k(f) / m) / 2 pi
+    frequencies = []
+    for litres in (0, 40, 80):
+        (variant,) = load_variants(ROOT / "vehicles" / "irico_dmu_physical.yaml",
+                                   [f"vehicle.secondary.air_spring.vertical.physical.reservoir_volume={litres} L"])
+        spec = variant.spec.vehicle
+        how = modes.Linearisation()
+        found, _, _ = modes.vehicle_modes(spec, 30.0, how)
+        bounce = _named(found, "carbody bounce").frequency_hz
+        from railsim.simulation import vehicle_parameters
+
+        params = vehicle_parameters(spec)
+        spring = model.equivalent_linear(params.air_spring, how.airspring_amplitude, how.airspring_frequency)
+        hs = spring.haupt_sedlan  # its spring k_h in series with the linearised damper c_h / zeta_eq
+        f = 1.0
+        for _ in range(30):
+            iwc = 2j * math.pi * f * hs.damping / hs.zeta
+            k_air = model.linear_complex_stiffness(f, replace(spring, haupt_sedlan=None)) + hs.stiffness * iwc / (
+                hs.stiffness + iwc)
+            k = 1 / (1 / k_air + 1 / (2 * params.primary_stiffness[2]))
+            f = math.sqrt(4 * k.real / params.carbody.mass) / (2 * math.pi)
+        assert bounce == pytest.approx(f, rel=0.03), litres  # bogie masses and couplings: measured 0.2-0.5 %
+        frequencies.append(bounce)
+    assert frequencies[0] > frequencies[1] > frequencies[2]
+
+
+def test_cli_modes_json_and_errors(capsys, tmp_path):
+    assert main(["modes", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speed", "100 km/h", "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    names = [m["name"] for m in data["modes"]]
+    assert "carbody bounce" in names and "carbody lower sway" in names
+    assert all({"name", "frequency_hz", "damping_ratio"} <= set(m) for m in data["modes"])
+    assert main(["modes", str(ROOT / "vehicles" / "manchester_bm1.yaml")]) == 2
+    assert "give --speed" in capsys.readouterr().err
+    assert main(["modes", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speed", "fast"]) == 2
+    assert "--speed: expected" in capsys.readouterr().err
+
+
+def test_cli_stability_finds_the_conical_critical_speed(capsys, tmp_path):
+    arguments = ["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "60..100 m/s",
+                 "--points", "5", "--no-progress", "-o", str(tmp_path), "--set", "vehicle.contact.model=conical",
+                 "--set", "vehicle.contact.conicity=0.2", "--set", "vehicle.contact.creep_law=linear"]
+    assert main(arguments) == 0
+    data = json.loads((tmp_path / "stability.json").read_text())
+    critical = data["linear_critical_speed_mps"]
+    assert 70.0 < critical < 90.0
+    assert "bogie hunting" in data["critical_mode"]["name"]
+    assert abs(data["critical_mode"]["damping_ratio"]) < 2e-3
+    assert (tmp_path / "root_locus.png").stat().st_size > 1000
+    assert main(["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "100..20 m/s"]) == 2
+    assert "STOP > START" in capsys.readouterr().err
