@@ -128,26 +128,21 @@ def run_stability(path, speed_range, points: int, how: modes.Linearisation, outp
                   max_frequency: float = 30.0, nonlinear: dict | None = None, progress: bool = True) -> dict:
     spec, _ = load_vehicle(path, overrides)
     start, stop = speed_range
-    speeds = list(np.linspace(start, stop, points))
+    speeds = [float(v) for v in np.linspace(start, stop, points)]
     locus = []
-    bar = tqdm(total=points, unit="speed", disable=None if progress else True, leave=False,
-               desc="root locus")
+    bar = tqdm(total=points, unit="speed", disable=None if progress else True, leave=False, desc="root locus")
+    grid_speeds = set(speeds)
 
-    def least_damping(speed, record=False):
+    def least_damping(speed):
         found, _, conicity = modes.vehicle_modes(spec, speed, how, max_frequency)
-        if record:
+        if speed in grid_speeds:  # the grid is scanned first and recorded; bisection steps are not
             locus.append({"speed_mps": speed, "modes": [m.as_dict() for m in modes.least_damped(found, len(found))],
                           "conicity": conicity})
             bar.update(1)
         return min((m.damping_ratio for m in found), default=math.inf)
 
-    grid = [least_damping(v, record=True) for v in speeds]
+    critical, grid = modes.critical_speed(least_damping, speeds, tolerance=0.01 * (stop - start) / points)
     bar.close()
-    critical = None
-    for k in range(len(speeds) - 1):
-        if grid[k] > 0 >= grid[k + 1]:
-            critical, _ = modes.critical_speed(least_damping, [speeds[k], speeds[k + 1]], tolerance=0.01 * (stop - start) / points)
-            break
     critical_mode = None
     if critical is not None:
         found, _, _ = modes.vehicle_modes(spec, critical, how, max_frequency)
@@ -157,18 +152,17 @@ def run_stability(path, speed_range, points: int, how: modes.Linearisation, outp
     if grid[0] <= 0:
         summary["note"] = "already unstable at the lowest speed of the range"
     if nonlinear is not None:
-        summary["nonlinear"] = nonlinear_critical_speed(spec, stop, progress=progress, **nonlinear)
-    if output_dir is not None:
-        from railsim.report.modes import plot_root_locus, plot_ramp
+        record = nonlinear_critical_speed(spec, stop, progress=progress, **nonlinear)
+        if output_dir is not None:
+            from railsim.report.modes import plot_ramp
 
-        output = Path(output_dir)
-        plot_root_locus(summary, output)
-        if nonlinear is not None:
-            plot_ramp(summary["nonlinear"], output)
-            summary["nonlinear"] = {k: v for k, v in summary["nonlinear"].items() if k != "trace"}
-        results.write_json(output / "stability.json", summary)
-    elif nonlinear is not None:
-        summary["nonlinear"] = {k: v for k, v in summary["nonlinear"].items() if k != "trace"}
+            plot_ramp(record, Path(output_dir))
+        summary["nonlinear"] = {k: v for k, v in record.items() if k != "trace"}
+    if output_dir is not None:
+        from railsim.report.modes import plot_root_locus
+
+        plot_root_locus(summary, Path(output_dir))
+        results.write_json(Path(output_dir) / "stability.json", summary)
     return summary
 
 

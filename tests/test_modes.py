@@ -231,3 +231,20 @@ def test_cli_stability_finds_the_conical_critical_speed(capsys, tmp_path):
     assert (tmp_path / "root_locus.png").stat().st_size > 1000
     assert main(["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "100..20 m/s"]) == 2
     assert "STOP > START" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_cli_nonlinear_critical_speed_by_a_speed_ramp(capsys, tmp_path):
+    # BM1 on S1002/UIC60 1:40: after a 5 mm offset at 50 m/s a small limit cycle persists while slowing
+    # down at 4 m/s^2, and dies near 40 m/s (docs/modes.md: the pair's conicity is 0.61 at 0.5 mm); the
+    # same run at 1 m/s^2 from 100 m/s gave 39.9 m/s
+    arguments = ["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "30..50 m/s", "--points", "2",
+                 "--nonlinear", "--ramp", "4 m/s**2", "--no-progress", "-o", str(tmp_path)]
+    assert main(arguments) == 0
+    data = json.loads((tmp_path / "stability.json").read_text())
+    record = data["nonlinear"]
+    assert "trace" not in record
+    assert 35.0 < record["nonlinear_critical_speed_mps"] < 45.0
+    assert data["linear_critical_speed_mps"] is None  # the linear analysis at 3 mm is stable up to 85 m/s
+    assert (tmp_path / "speed_ramp.png").stat().st_size > 1000
+    assert "nonlinear critical speed:" in capsys.readouterr().out
