@@ -112,10 +112,14 @@ def linearise(mbs, labels: list, invalidate=(), step: float = 1e-7, settle: bool
             data.SetODE1Coordinates(x[2 * n2:].tolist(), current)
         for clear in invalidate:
             clear()
-        solver.ComputeODE2RHS(mbs)
+        # in the solver's order: the ODE1 rates of a stage first, then its ODE2 forces (the air-spring
+        # connector and the compiled forces pass the states from the one to the other)
+        first_order = np.zeros(0)
         if n1:
             solver.ComputeODE1RHS(mbs)
-        return np.array(solver.GetSystemResidual())[:n2 + n1]
+            first_order = np.array(solver.GetSystemResidual())[n2:n2 + n1]
+        solver.ComputeODE2RHS(mbs)
+        return np.concatenate([np.array(solver.GetSystemResidual())[:n2], first_order])
 
     def jacobian(x):
         columns = []

@@ -23,6 +23,7 @@ from railsim.config import load_variants, to_plain
 from railsim.config.schema import ScenarioInput
 from railsim.config.tracks import build_geometry, build_irregularities
 from railsim.track.geometry import TrackFrames
+from railsim.track.rails import RailPositions
 from railsim.vehicle.assembly import GRAVITY, Body, VehicleParameters, build_vehicle
 from railsim.wheelrail import Layout, WheelsetOnTrack, contact_table, load
 from railsim.wheelrail.forces import ContactArrays, ContactParameters
@@ -86,33 +87,10 @@ def _contact_arrays(*key) -> ContactArrays:
 
 
 def rails_function(irregularities, ideal_until: float = 0.0, ramp: float = 50.0):
-    """rails_at(x) -> (lateral left, vertical left, lateral right, vertical right), linear in x, fast.
-
-    The irregularities are held at zero up to ``ideal_until`` (where the car stands at the start,
-    so it starts settled) and faded in over ``ramp`` metres after it.
-    """
+    """The rails' displacements along the track (railsim.track.rails.RailPositions), or None."""
     if irregularities is None:
         return None
-    rails = irregularities.rail_positions()
-    table = np.column_stack([rails["lateral_left"], rails["vertical_left"], rails["lateral_right"],
-                             rails["vertical_right"]]).tolist()
-    step, last = irregularities.step, len(table) - 2  # Catmull-Rom needs i - 1 .. i + 2
-
-    def rails_at(x):
-        # Catmull-Rom between the samples: continuous slope, so the wheels see no kink every step
-        if x <= ideal_until:
-            return (0.0, 0.0, 0.0, 0.0)
-        u = x / step
-        i = min(max(int(u), 1), last - 1)
-        w = min(max(u - i, 0.0), 1.0)
-        p0, p1, p2, p3 = table[i - 1], table[i], table[i + 1], table[i + 2]
-        w2, w3 = w * w, w * w * w
-        c0, c1 = -0.5 * w3 + w2 - 0.5 * w, 1.5 * w3 - 2.5 * w2 + 1.0
-        c2, c3 = -1.5 * w3 + 2.0 * w2 + 0.5 * w, 0.5 * w3 - 0.5 * w2
-        f = 1.0 if x >= ideal_until + ramp else 0.5 * (1 - math.cos(math.pi * (x - ideal_until) / ramp))
-        return tuple(f * (c0 * p0[j] + c1 * p1[j] + c2 * p2[j] + c3 * p3[j]) for j in range(4))
-
-    return rails_at
+    return RailPositions(irregularities, ideal_until, ramp)
 
 
 @dataclass
@@ -170,7 +148,8 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
             sensors[f"{name}:{kind}"] = mbs.AddSensor(ii.SensorObject(objectNumber=item, outputVariableType=variable,
                                                                      **store))
 
-    wheel_records = []
+    wheel_records, spring_records = [], []
+    compiled_springs = model.compiled is not None and model.compiled.spring_count > 0
     steps = int(round(scenario.run_time / scenario.solver.step))
     bar = tqdm(total=round(scenario.run_time, 3), unit="s sim", disable=None if progress else True, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s simulated [{elapsed}<{remaining}, {postfix}]")
@@ -183,14 +162,17 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         state["next"] += period
         row = [t]
         q0 = params.static_wheel_load()
-        for k, element in enumerate(model.elements):
-            details = element.details_at(mbs_)
-            for s, d in enumerate(details):
-                row += [d["Y"], d["Q"], d["normal_force"]]
-                index = 2 * k + s
-                state["lift"][index] = state["lift"][index] + 1 if (q0 - d["Q"]) / q0 > WHEEL_LIFT_LIMIT else 0
-                ratio = abs(d["Y"]) / max(d["Q"], 1.0)
-                state["climb"][index] = state["climb"][index] + 1 if ratio > Y_OVER_Q_DERAILMENT else 0
+        if model.compiled is not None:  # one evaluation serves the air springs' and the wheels' outputs
+            states = model.compiled.evaluate_now(mbs_)
+            if compiled_springs:
+                spring_records.append(model.compiled.spring_outputs(states))
+        wheels = [d for element in model.elements  # front to back, left then right
+                  for d in (element.wheel_details() if element is model.compiled else element.details_at(mbs_))]
+        for index, d in enumerate(wheels):
+            row += [d["Y"], d["Q"], d["normal_force"]]
+            state["lift"][index] = state["lift"][index] + 1 if (q0 - d["Q"]) / q0 > WHEEL_LIFT_LIMIT else 0
+            ratio = abs(d["Y"]) / max(d["Q"], 1.0)
+            state["climb"][index] = state["climb"][index] + 1 if ratio > Y_OVER_Q_DERAILMENT else 0
         wheel_records.append(row)
         position = mbs_.GetNodeOutput(model.carbody["node"], _OVT.Position)
         if not np.all(np.isfinite(row)) or not np.all(np.isfinite(position)):
@@ -230,7 +212,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     wall = time.perf_counter() - solver_start
     if not ok and not state["stop"]:
         state["stop"] = "the solver stopped before the end"
-    channels, units = _channels(model, sensors, spring_sensors, wheel_records)
+    channels, units = _channels(model, sensors, spring_sensors, wheel_records, spring_records)
     simulated = float(channels["time_s"][-1]) if len(channels["time_s"]) else 0.0
     summary = _summary(scenario, params, channels, simulated, wall, irregularities)
     summary["complete"] = not state["stop"]
@@ -238,7 +220,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     return RunResult(channels, units, summary, not state["stop"], state["stop"], model)
 
 
-def _channels(model, sensors, spring_sensors, wheel_records):
+def _channels(model, sensors, spring_sensors, wheel_records, spring_records=()):
     mbs = model.mbs
     channels, units = {}, {}
     rot = mbs.GetSensorStoredData(sensors["carbody_rot"])
@@ -256,8 +238,12 @@ def _channels(model, sensors, spring_sensors, wheel_records):
     for k in range(len(model.wheelsets)):
         pos = mbs.GetSensorStoredData(sensors[f"wheelset{k + 1}_pos"])[:n]
         channels[f"wheelset{k + 1}_lateral_m"], units[f"wheelset{k + 1}_lateral_m"] = pos[:, 2], "m"
-    for j, (spring, sens) in enumerate(zip(model.air_springs, spring_sensors)):
-        data = spring.channels(mbs, sens)
+    springs = [spring.channels(mbs, sens) for spring, sens in zip(model.air_springs, spring_sensors)]
+    if spring_records:  # compiled air springs: sampled with the wheel records
+        count = min(len(spring_records), n)
+        springs = [{key: np.array([row[j][key] for row in spring_records[:count]] + [np.nan] * (n - count))
+                    for key in spring_records[0][j]} for j in range(len(spring_records[0]))]
+    for j, data in enumerate(springs):
         for key, unit in (("force_z_n", "N"), ("compression_z_m", "m"), ("deflection_y_m", "m"), ("z2_z_m", "m"),
                           ("air_mass_displacement_m", "m")):
             if key in data:

@@ -84,9 +84,17 @@ class AirSpringConnector:
         k_bend, k_tors, k_ewz = p.bending_stiffness, p.torsional_stiffness, p.tilt_coupling_h
         has_air_mass = p.has_air_mass
 
+        # Exudyn evaluates the ODE1 right-hand sides just before the ODE2 forces of the same stage;
+        # the rates callback leaves the states it is given for the next force evaluation, which then
+        # needs no read of its own. Any other force evaluation (sensors, Jacobians) reads the node.
+        # tests/test_airspring_connector.py holds the result to scipy.
+        seen = {}
+
         def spring_force(mbs_, t, item, displacement, rotation, velocity, angular_velocity,
                          stiffness, damping, rot_j0, rot_j1, offset):
-            s = get_node(state_node, coordinates)
+            s = seen.pop("q", None)
+            if s is None:
+                s = get_node(state_node, coordinates)
             w_s = s[W_S] if has_air_mass else 0.0
             x, y = displacement[0], displacement[1]
             roll, pitch = rotation[0], rotation[1]
@@ -110,6 +118,7 @@ class AirSpringConnector:
         maxwell = p.has_horizontal_maxwell
 
         def first_order_rates(mbs_, t, item, q):
+            seen["q"] = q
             d = get_object(connector, displacement_local)
             v = get_object(connector, velocity_local)
             x, y, z = d[0], d[1], height - d[2]

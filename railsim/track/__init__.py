@@ -20,9 +20,10 @@ from railsim.track.irregularity import (
     synthesize,
     synthesize_track,
 )
+from railsim.track.rails import RailPositions
 
 __all__ = [
     "Segment", "TrackGeometry", "balancing_speed", "cant_deficiency", "lateral_acceleration_in_track_plane",
     "CHANNELS", "Irregularities", "SpectrumChoice", "d1_standard_deviations", "fra_psd", "ore_psd",
-    "synthesize", "synthesize_track",
+    "synthesize", "synthesize_track", "RailPositions",
 ]

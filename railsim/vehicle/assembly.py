@@ -20,7 +20,9 @@ import numpy as np
 
 from railsim.airspring import AirSpringParameters
 from railsim.airspring.connector import AirSpringConnector
+from railsim.vehicle.compiled import CompiledForces
 from railsim.wheelrail.element import WheelRailElement
+from railsim.wheelrail.kernel import LAW_CODES
 from railsim.wheelrail.forces import ContactArrays, ContactParameters
 
 GRAVITY = 9.81
@@ -85,6 +87,8 @@ class VehicleModel:
     # the joint's x, y, z to the bogie's (index, sign) so that channels are in bogie axes
     suspension: list = field(default_factory=list)
     bump_stops: list = field(default_factory=list)  # (object, largest tabulated displacement)
+    symbolic: list = field(default_factory=list)  # symbolic user functions, kept alive with the model
+    compiled: object = None  # CompiledForces: the contact and/or the air springs, where compiled
 
 BOGIE_AXES = ((0, 1.0), (1, 1.0), (2, 1.0))
 AXLE_JOINT_AXES = ((1, 1.0), (0, -1.0), (2, 1.0))  # joint x = bogie y, joint y = -bogie x
@@ -139,6 +143,38 @@ def _maxwell_damper(mbs, marker_bogie, marker_carbody, damping: float, stiffness
     return item
 
 
+def _bump_stop(mbs, marker_bogie, marker_carbody, displacements, forces):
+    """Lateral bump stop: force against clearance from a table, as a symbolic (compiled) user function.
+
+    Linear interpolation of the table written as ramps, F(a) = F_0 + sum_i c_i max(a - a_i, 0) with
+    c_i the change of slope at a_i, a = |y|, and the force's sign that of y. Beyond the table's last
+    point the last slope continues (np.interp would hold the value; the run stops there anyway).
+    Returns the connector and the symbolic function (to be kept alive).
+    """
+    from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+    esym = exu.symbolic
+    xs, fs = (np.asarray(v, dtype=float) for v in (displacements, forces))
+    slopes = np.diff(fs) / np.diff(xs)
+    changes = np.diff(np.concatenate([[0.0], slopes]))
+    f0 = float(fs[0])
+    ramps = [(float(x), float(c)) for x, c in zip(xs[:-1], changes) if c != 0.0]
+
+    def force(mbs_, t, item, d, rotation, velocity, omega, stiffness, damping, rot0, rot1, offset):
+        y = d[1]
+        a = esym.abs(y)
+        total = f0 + 0.0 * a
+        for x, c in ramps:
+            total = total + c * esym.max(a - x, 0.0)
+        return [0.0, esym.sign(y) * total, 0.0, 0.0, 0.0, 0.0]
+
+    item = mbs.AddObject(ii.RigidBodySpringDamper(markerNumbers=[marker_bogie, marker_carbody],
+                                                  stiffness=np.zeros((6, 6)), damping=np.zeros((6, 6)), offset=[0] * 6))
+    function = CreateSymbolicUserFunction(mbs, force, "springForceTorqueUserFunction", item)
+    mbs.SetObjectParameter(item, "springForceTorqueUserFunction", function)
+    return item, function
+
+
 def _gyroscopic_torque(mbs, body: dict, axial_inertia: float, spin: float) -> None:
     """The gyroscopic moment of a spin-free wheelset body's nominal spin: I_yy Omega (a x omega).
 
@@ -164,7 +200,8 @@ def _gyroscopic_torque(mbs, body: dict, axial_inertia: float, spin: float) -> No
 
 def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactParameters, speed: float,
                   rails_at=None, explicit: bool = True, comfort_offset: float = 1.0, x0: float = 0.0,
-                  builtin_contact: tuple | None = None, frames=None, spin: bool = True) -> VehicleModel:
+                  builtin_contact: tuple | None = None, frames=None, spin: bool = True,
+                  compiled: bool = True) -> VehicleModel:
     """The car with its centre at x = x0 on the track, moving at ``speed``.
 
     ``spin=False`` builds spin-free wheelset bodies (their frames do not turn with the wheels; the
@@ -185,7 +222,13 @@ def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactP
     overlap = (q_wheel / math.cos(arrays.angle[0, centre]) / arrays.hertz_k[0, centre]) ** (2 / 3) / math.cos(
         arrays.angle[0, centre])
     wheelset_z = r0 + arrays.z[centre] - overlap
-    bogies, wheelsets, elements, springs, suspension, bump_stops = [], [], [], [], [], []
+    bogies, wheelsets, elements, springs, suspension, bump_stops, symbolic = [], [], [], [], [], [], []
+    # compiled force elements (vehicle/compiled.py) need rotation-vector nodes (explicit solvers); the
+    # contact also straight track and a closed-form creep law. Otherwise: one WheelRailElement per
+    # wheelset and one AirSpringConnector per spring, the readable references.
+    compiled_springs = compiled and explicit
+    compiled_contact = compiled_springs and frames is None and contact.creep_law in LAW_CODES
+    spring_specs = []
     carbody_share = p.carbody.mass * GRAVITY / 2  # per bogie
     for i, xb in enumerate((lb, -lb)):
         bogie = _add_body(mbs, p.bogie, (x0 + xb, 0, p.bogie_cg_height), v, (0, 0, 0), explicit)
@@ -209,11 +252,11 @@ def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactP
                     markerNumbers=[m_b, m_ws],
                     stiffness=np.diag([ky, kx, kz, 0, 0, 0]), damping=np.diag([cy, cx, cz, 0, 0, 0]),
                     offset=[0.0, 0.0, -gap - primary_load / kz, 0, 0, 0])), AXLE_JOINT_AXES))  # pushes the wheelset down
-            if builtin_contact is None:
+            if builtin_contact is None and not compiled_contact:
                 elements.append(WheelRailElement(mbs, ws["body"], ws["node"], arrays, contact, height=r0,
                                                  rails_at=rails_at, name=f"wheelset{2 * i + k + 1}", frames=frames,
                                                  nominal_spin=0.0 if spin else speed / r0))
-            else:
+            elif builtin_contact is not None:
                 ky, kz, c = builtin_contact
                 ground = mbs.AddMarker(ii.MarkerBodyRigid(bodyNumber=mbs.AddObject(ii.ObjectGround()),
                                                           localPosition=[0, 0, 0]))
@@ -228,7 +271,11 @@ def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactP
         for side in (1.0, -1.0):
             m_b = _marker(mbs, bogie, (0, side * p.secondary_lateral, bottom_local_z))
             m_c = _marker(mbs, carbody, (xb, side * p.secondary_lateral, top_local_z))
-            if p.air_spring is not None:
+            if p.air_spring is not None and compiled_springs:
+                spring_specs.append((1 + i, 0, (0, side * p.secondary_lateral, bottom_local_z),
+                                     (xb, side * p.secondary_lateral, top_local_z), p.air_spring, AIR_SPRING_HEIGHT,
+                                     spring_load))
+            elif p.air_spring is not None:
                 springs.append(AirSpringConnector(mbs, m_b, m_c, p.air_spring, AIR_SPRING_HEIGHT, spring_load,
                                                   name=f"airSpring{2 * i + (0 if side > 0 else 1) + 1}"))
             else:
@@ -258,19 +305,21 @@ def build_vehicle(p: VehicleParameters, arrays: ContactArrays, contact: ContactP
                     item = _maxwell_damper(mbs, m_by, m_cy, damping, series)
                 suspension.append((name, item, BOGIE_AXES))
         if p.bump_stop is not None:
-            displacement, force = (np.asarray(x, dtype=float) for x in p.bump_stop)
-
-            def bump(mbs_, t, item, d, rotation, vel, omega, stiffness, damping, rot0, rot1, offset,
-                     xs=displacement, fs=force):
-                y = d[1]
-                return [0.0, math.copysign(float(np.interp(abs(y), xs, fs)), y), 0.0, 0.0, 0.0, 0.0]
-
-            stop = mbs.AddObject(ii.RigidBodySpringDamper(markerNumbers=[m_b0, m_c0], stiffness=np.zeros((6, 6)),
-                                                          damping=np.zeros((6, 6)), offset=[0] * 6,
-                                                          springForceTorqueUserFunction=bump))
+            stop, keep = _bump_stop(mbs, m_b0, m_c0, *p.bump_stop)
+            symbolic.append(keep)
             suspension.append((f"bogie{i + 1}_bump_stop", stop, BOGIE_AXES))
-            bump_stops.append((stop, float(displacement[-1])))
+            bump_stops.append((stop, float(p.bump_stop[0][-1])))
+    forces = None
+    use_contact = builtin_contact is None and compiled_contact
+    if use_contact or spring_specs:
+        nodes = [carbody["node"]] + [b["node"] for b in bogies] + [w["node"] for w in wheelsets]
+        forces = CompiledForces(mbs, nodes, [3, 4, 5, 6],
+                                (arrays, contact, r0, rails_at, 0.0 if spin else speed / r0) if use_contact else None,
+                                spring_specs)
+        if use_contact:
+            elements.append(forces)
     points = [("front", (lb, comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height)),
               ("centre", (0.0, 0.0, FLOOR_HEIGHT - p.carbody_cg_height)),
               ("rear", (-lb, comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height))]
-    return VehicleModel(system, mbs, p, carbody, bogies, wheelsets, elements, springs, points, suspension, bump_stops)
+    return VehicleModel(system, mbs, p, carbody, bogies, wheelsets, elements, springs, points, suspension, bump_stops,
+                        symbolic, forces)

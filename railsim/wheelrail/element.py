@@ -122,4 +122,7 @@ class WheelRailElement:
         return details
 
 
+
+
+
 __all__ = ["WheelRailElement", "ContactArrays", "ContactParameters"]

@@ -1,0 +1,318 @@
+"""The vehicle's costly force elements in two compiled callbacks per solver stage.
+
+The wheel-rail contact of all wheelsets (wheelrail.kernel) and all air springs (airspring.kernel)
+act through one ``ObjectGenericODE2`` spanning the body nodes, whose force callback gets the
+coordinates and velocities as arguments. The air springs' internal states live in one
+``NodeGenericODE1`` whose rate callback reads the bodies' state once. Each callback is one
+numba call, instead of the 8 Python callbacks and 16 state reads of the wheel-rail elements and
+the 8 callbacks and 8 reads of the air-spring connectors (the readable references, which
+tests/test_vehicle_compiled.py compares this to).
+
+For rotation-vector Lie-group nodes (explicit solvers): their coordinates are the displacement and
+the rotation vector, their velocities the velocity and the local angular velocity, and the
+generalised forces of their rotation coordinates are local torques. The air springs reproduce
+ObjectConnectorRigidBodySpringDamper's joint quantities: the joint frame is the bogie-side marker
+frame, d = A0^T (p1 - p0), the velocity A0^T (v1 - v0) of the marker points, the rotation the
+Tait-Bryan xyz angles of A0^T A1; the joint force f (tension-positive, joint frame) acts as
+-A0 f on the carbody-side marker point and +A0 f on the bogie side.
+"""
+
+from __future__ import annotations
+
+import math
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import NodeGenericODE1, ObjectGenericODE1, ObjectGenericODE2
+from numba import njit
+
+from railsim.airspring import kernel as air
+from railsim.track.rails import rail_displacement
+from railsim.wheelrail import kernel as wr
+from railsim.wheelrail.kernel import rotation_from_vector
+
+
+@njit(cache=True)
+def _pose(reference, q, v, j, position, rotation, velocity, omega):
+    r = rotation_from_vector(q[j + 3], q[j + 4], q[j + 5])
+    for m in range(3):
+        position[m] = reference[m] + q[j + m]
+        velocity[m] = v[j + m]
+    for m in range(3):
+        omega[m] = r[m, 0] * v[j + 3] + r[m, 1] * v[j + 4] + r[m, 2] * v[j + 5]
+        for n in range(3):
+            rotation[m, n] = r[m, n]
+
+
+@njit(cache=True)
+def _marker(position, rotation, velocity, omega, local, point, point_velocity, arm):
+    for m in range(3):
+        arm[m] = rotation[m, 0] * local[0] + rotation[m, 1] * local[1] + rotation[m, 2] * local[2]
+        point[m] = position[m] + arm[m]
+    point_velocity[0] = velocity[0] + omega[1] * arm[2] - omega[2] * arm[1]
+    point_velocity[1] = velocity[1] + omega[2] * arm[0] - omega[0] * arm[2]
+    point_velocity[2] = velocity[2] + omega[0] * arm[1] - omega[1] * arm[0]
+
+
+@njit(cache=True)
+def _relative(r0, r1, i, j):
+    """(R0^T R1)[i, j]."""
+    return r0[0, i] * r1[0, j] + r0[1, i] * r1[1, j] + r0[2, i] * r1[2, j]
+
+
+@njit(cache=True)
+def _tait_bryan(r0, r1, angles):
+    """xyz Tait-Bryan angles of A = R0^T R1 = Ax Ay Az (as the connector's relative rotation)."""
+    a12, a22 = _relative(r0, r1, 1, 2), _relative(r0, r1, 2, 2)
+    c1 = math.sqrt(a12 * a12 + a22 * a22)
+    angles[1] = math.atan2(_relative(r0, r1, 0, 2), c1)
+    if c1 > 1e-14:
+        angles[0] = math.atan2(-a12, a22)
+        angles[2] = math.atan2(-_relative(r0, r1, 0, 1), _relative(r0, r1, 0, 0))
+    else:
+        angles[0] = 0.0
+        angles[2] = math.atan2(_relative(r0, r1, 1, 0), _relative(r0, r1, 1, 1))
+
+
+@njit(cache=True)
+def _joints(references, q, v, indices, springs, locals_, out_d, out_rot, out_vel, arms0, arms1, rotations0):
+    """Joint displacement, rotation and velocity of every spring; the lever arms and bogie frames."""
+    p0, p1, r0, r1 = np.zeros(3), np.zeros(3), np.zeros((3, 3)), np.zeros((3, 3))
+    v0, v1, w0, w1 = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    m0, m1, mv0, mv1 = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    for k in range(springs.shape[0]):
+        b, c = springs[k, 0], springs[k, 1]  # body slots of the bogie and carbody sides
+        _pose(references[b], q, v, indices[b], p0, r0, v0, w0)
+        _pose(references[c], q, v, indices[c], p1, r1, v1, w1)
+        _marker(p0, r0, v0, w0, locals_[k, 0], m0, mv0, arms0[k])
+        _marker(p1, r1, v1, w1, locals_[k, 1], m1, mv1, arms1[k])
+        for m in range(3):
+            out_d[k, m] = r0[0, m] * (m1[0] - m0[0]) + r0[1, m] * (m1[1] - m0[1]) + r0[2, m] * (m1[2] - m0[2])
+            out_vel[k, m] = r0[0, m] * (mv1[0] - mv0[0]) + r0[1, m] * (mv1[1] - mv0[1]) + r0[2, m] * (mv1[2] - mv0[2])
+        _tait_bryan(r0, r1, out_rot[k])
+        rotations0[k] = r0
+
+
+@njit(cache=True)
+def air_spring_rates(references, q, v, indices, springs, locals_, parameters, states):
+    n = springs.shape[0]
+    d, rot, vel = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
+    arms0, arms1, frames = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
+    _joints(references, q, v, indices, springs, locals_, d, rot, vel, arms0, arms1, frames)
+    rates = np.zeros(n * air.STATES)
+    for k in range(n):
+        air.state_rates(parameters[k], d[k], vel[k], states[k * air.STATES:(k + 1) * air.STATES],
+                        rates[k * air.STATES:(k + 1) * air.STATES])
+    return rates
+
+
+@njit(cache=True)
+def _add_wrench(generalised, j, rotation, force, torque):
+    """Global force and torque (about the body's centre) as generalised forces of a Lie-group node."""
+    for m in range(3):
+        generalised[j + m] += force[m]
+        generalised[j + 3 + m] += rotation[0, m] * torque[0] + rotation[1, m] * torque[1] + rotation[2, m] * torque[2]
+
+
+@njit(cache=True)
+def air_spring_forces(references, q, v, indices, springs, locals_, parameters, states, generalised, joint_out):
+    n = springs.shape[0]
+    d, rot, vel = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
+    arms0, arms1, frames = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
+    _joints(references, q, v, indices, springs, locals_, d, rot, vel, arms0, arms1, frames)
+    local = np.zeros(6)
+    force, torque, f, moment = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    for k in range(n):
+        air.joint_force(parameters[k], d[k], rot[k], states[k * air.STATES:(k + 1) * air.STATES], local)
+        a0 = frames[k]
+        for m in range(3):
+            force[m] = a0[m, 0] * local[0] + a0[m, 1] * local[1] + a0[m, 2] * local[2]
+            torque[m] = a0[m, 0] * local[3] + a0[m, 1] * local[4] + a0[m, 2] * local[5]
+        for side in range(2):
+            body = springs[k, side]
+            sign = -1.0 if side == 1 else 1.0  # tension-positive: a stretched spring pulls the carbody side back
+            arm = arms1[k] if side == 1 else arms0[k]
+            r = rotation_from_vector(q[indices[body] + 3], q[indices[body] + 4], q[indices[body] + 5])
+            for m in range(3):
+                f[m] = sign * force[m]
+            moment[0] = sign * torque[0] + arm[1] * f[2] - arm[2] * f[1]
+            moment[1] = sign * torque[1] + arm[2] * f[0] - arm[0] * f[2]
+            moment[2] = sign * torque[2] + arm[0] * f[1] - arm[1] * f[0]
+            _add_wrench(generalised, indices[body], r, f, moment)
+        for m in range(6):
+            joint_out[k, m] = local[m]  # joint force and torque (joint frame)
+        for m in range(3):
+            joint_out[k, 6 + m], joint_out[k, 9 + m] = d[k, m], rot[k, m]
+
+
+_NO_CONTACT = (np.zeros(2), np.zeros((2, 2)), np.zeros((2, 10, 2)), 1.0, 0.3, 0, 0.0, 0.5)
+_NO_RAILS = (np.zeros((0, 4)), 1.0, 0.0, 1.0)
+_NO_STATES = np.zeros(0)
+
+
+@njit(cache=True)
+def _generalised(q, v, references, slot_indices, wheelsets, rail_table, rail_step, ideal_until, ramp, grid, lift_roll,
+                 packed, shear, friction, law, normal_damping, minimum_speed, height, nominal_spin, springs, locals_,
+                 parameters, states):
+    """Generalised forces of the contact (if any wheelsets) and the air springs (if any), and their outputs.
+
+    ``rail_table`` with fewer than 4 rows means ideal rails.
+    """
+    generalised = np.zeros(q.shape[0])
+    n = wheelsets.shape[0]
+    details = np.zeros((n, 2, 6))
+    if n:
+        rails = np.zeros((n, 4))
+        if rail_table.shape[0] >= 4:
+            for k in range(n):
+                x = references[wheelsets[k], 0] + q[slot_indices[wheelsets[k]]]
+                rail_displacement(rail_table, rail_step, ideal_until, ramp, x, rails[k])
+        forces, torques, details = wr.vehicle_forces(grid, lift_roll, packed, shear, friction, law, normal_damping,
+                                                     minimum_speed, height, nominal_spin, references[wheelsets], q, v,
+                                                     slot_indices[wheelsets], rails)
+        for k in range(n):
+            j = slot_indices[wheelsets[k]]
+            rotation = rotation_from_vector(q[j + 3], q[j + 4], q[j + 5])
+            _add_wrench(generalised, j, rotation, forces[k], torques[k])
+    joints = np.zeros((springs.shape[0], 12))  # force (6), displacement (3), rotation (3), joint frame
+    rates = np.zeros(states.shape[0])
+    if springs.shape[0]:
+        air_spring_forces(references, q, v, slot_indices, springs, locals_, parameters, states, generalised, joints)
+        rates = air_spring_rates(references, q, v, slot_indices, springs, locals_, parameters, states)
+    return generalised, details, joints, rates
+
+
+@njit(cache=True)
+def _same(a, b, c, d, e, f):
+    """a == b and c == d and e == f, elementwise and in length."""
+    for x, y in ((a, b), (c, d), (e, f)):
+        if x.shape[0] != y.shape[0]:
+            return False
+        for i in range(x.shape[0]):
+            if x[i] != y[i]:
+                return False
+    return True
+
+
+class CompiledForces:
+    """Wheel-rail contact of all wheelsets and the air springs, two callbacks per solver stage.
+
+    ``bodies``: node numbers in slot order (carbody, bogies, wheelsets); ``wheelset_slots``: their
+    slots; ``contact``: (ContactArrays, ContactParameters, height, rails or None, nominal spin) or
+    None; ``springs``: [(bogie slot, carbody slot, bogie-side local position, carbody-side local
+    position, AirSpringParameters, levelled height, static force)].
+    """
+
+    def __init__(self, mbs, bodies: list, wheelset_slots: list, contact=None, springs=()):
+        self.mbs = mbs
+        self.nodes = list(bodies)
+        self.references = np.array([list(mbs.GetNodeParameter(n, "referenceCoordinates"))[:3] for n in self.nodes])
+        self.slot_indices = np.arange(len(self.nodes), dtype=np.int64) * 6  # within the object's own q
+        self.wheelsets = np.array(wheelset_slots if contact is not None else [], dtype=np.int64)
+        self.contact = contact
+        self.height, self.nominal_spin = 0.0, 0.0
+        self._contact, self._rails = _NO_CONTACT, _NO_RAILS
+        if contact is not None:
+            arrays, params, self.height, self.rails, self.nominal_spin = contact
+            if params.creep_law not in wr.LAW_CODES:
+                raise ValueError(f"creep law {params.creep_law!r} has no compiled kernel")
+            self._contact = (np.ascontiguousarray(arrays.y), np.ascontiguousarray(arrays.lift_roll),
+                             np.ascontiguousarray(arrays.packed), arrays.shear_modulus, params.friction,
+                             wr.LAW_CODES[params.creep_law], params.normal_damping, params.minimum_speed)
+            if self.rails is not None:  # a railsim.track.RailPositions
+                self._rails = (self.rails.table, self.rails.step, self.rails.ideal_until, self.rails.ramp)
+        self.spring_count = len(springs)
+        self.springs = np.array([[s[0], s[1]] for s in springs], dtype=np.int64).reshape(-1, 2)
+        self.locals = np.array([[s[2], s[3]] for s in springs], dtype=float).reshape(-1, 2, 3)
+        self.parameters = np.array([air.pack(s[4], s[5], s[6]) for s in springs]).reshape(-1, air.SIZE)
+        self.details = self.joints = None
+        self.state_node = None
+        self._global_indices = None
+        data, current = mbs.systemData, exu.ConfigurationType.Current
+        count = self.spring_count * air.STATES
+
+        # Exudyn evaluates the ODE1 rates of a stage just before its ODE2 forces. The rates callback, which
+        # must read the bodies' state anyway, evaluates the forces too and leaves them for the force
+        # callback; that one uses them only if its coordinates, velocities and the air-spring states are
+        # exactly those, and evaluates afresh otherwise.
+        self._cache = None
+
+        def forces(mbs_, t, item, q, q_t):
+            self._resolve()
+            states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count] if count else None
+            cache = self._cache
+            q, q_t = np.asarray(q), np.asarray(q_t)
+            if cache is not None and _same(cache[0], q, cache[1], q_t, cache[2], states if count else _NO_STATES):
+                return cache[3]
+            return self._forces(q, q_t, states)[0].tolist()
+
+        self.object = mbs.AddObject(ObjectGenericODE2(nodeNumbers=self.nodes, forceUserFunction=forces))
+        self._callbacks = [forces]
+        if self.spring_count:
+            self.state_node = mbs.AddNode(NodeGenericODE1(referenceCoordinates=[0.0] * count,
+                                                          initialCoordinates=[0.0] * count,
+                                                          numberOfODE1Coordinates=count))
+
+            def rates(mbs_, t, item, s):
+                self._resolve()
+                q = np.asarray(data.GetODE2Coordinates(current))[self._gather]
+                v = np.asarray(data.GetODE2Coordinates_t(current))[self._gather]
+                s = np.asarray(s)
+                generalised, rates = self._forces(q, v, s)
+                self._cache = (q, v, s, generalised.tolist())
+                return rates.tolist()
+
+            mbs.AddObject(ObjectGenericODE1(nodeNumbers=[self.state_node], rhsUserFunction=rates))
+            self._callbacks.append(rates)
+
+    def _resolve(self):
+        if self._global_indices is None:
+            self._global_indices = np.array([self.mbs.GetNodeODE2Index(n) for n in self.nodes], dtype=np.int64)
+            self._gather = np.concatenate([np.arange(i, i + 6) for i in self._global_indices])
+            self._ode1 = self.mbs.GetNodeODE1Index(self.state_node) if self.state_node is not None else 0
+
+    def _forces(self, q, v, states):
+        self._resolve()
+        generalised, self.details, self.joints, rates = _generalised(
+            q, v, self.references, self.slot_indices, self.wheelsets, *self._rails, *self._contact, self.height,
+            self.nominal_spin, self.springs, self.locals, self.parameters, states if states is not None else _NO_STATES)
+        return generalised, rates
+
+    def invalidate(self) -> None:
+        """Nothing cached between evaluations."""
+
+    def evaluate_now(self, mbs):
+        """Evaluate at the current state; sets ``details`` (wheels) and ``joints`` (air springs)."""
+        self._resolve()
+        data, current = mbs.systemData, exu.ConfigurationType.Current
+        q_all = np.asarray(data.GetODE2Coordinates(current))
+        v_all = np.asarray(data.GetODE2Coordinates_t(current))
+        gather = self._gather
+        states = None
+        if self.spring_count:
+            count = self.spring_count * air.STATES
+            states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count]
+        self._forces(q_all[gather], v_all[gather], states)
+        return states
+
+    def spring_outputs(self, states) -> list:
+        """Per air spring, the channels of AirSpringConnector.channels at the last evaluation (SI)."""
+        out = []
+        for k in range(self.spring_count):
+            joint, v = self.joints[k], self.parameters[k]
+            s = states[k * air.STATES:(k + 1) * air.STATES]
+            record = {"force_z_n": -joint[2], "compression_z_m": v[air.HEIGHT] - joint[8], "deflection_y_m": joint[7],
+                      "z2_z_m": s[2]}
+            if v[air.HAS_AIR_MASS] > 0:
+                record["air_mass_displacement_m"] = s[5]
+            out.append({key: float(value) for key, value in record.items()})
+        return out
+
+    def wheel_details(self) -> list:
+        """Per-wheel quantities of the last evaluation, wheelsets front to back, left then right."""
+        return [dict(zip(wr.DETAILS, wheel.tolist())) for wheelset in self.details for wheel in wheelset]
+
+    def details_at(self, mbs) -> list:
+        """Per-wheel quantities now (as WheelRailElement.details_at)."""
+        self.evaluate_now(mbs)
+        return self.wheel_details()
