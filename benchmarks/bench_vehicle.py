@@ -1,10 +1,12 @@
 """Real-time factor and peak memory of the reference run, against a skeleton of built-in elements.
 
-    python benchmarks/bench_vehicle.py [duration_s]
+    python benchmarks/bench_vehicle.py [duration_s] [runs]
 
-Each model runs in its own process (peak resident memory per run), one after the other:
-* full: examples/irico_dmu_tangent_fra5.yaml as `railsim run` does it (air-spring connectors,
-  wheel-rail elements, sensors, output), for ``duration`` simulated seconds (default 60);
+Each model runs in its own process (peak resident memory per run), one after the other, ``runs``
+times (default 3), alternating; the medians and the median of the per-run ratios are reported:
+* full: examples/irico_dmu_tangent_fra5.yaml as `railsim run` does it (compiled wheel-rail
+  contact and air springs, symbolic bump stops, sensors, output), for ``duration`` simulated
+  seconds (default 60);
 * skeleton: the same bodies and suspension topology with linear secondary springs and the
   wheel-rail elements replaced by built-in linear springs, same solver and step.
 """
@@ -60,18 +62,27 @@ def child(kind: str, duration: float) -> None:
                       "peak_memory_mib": peak, "total_s": time.perf_counter() - started}))
 
 
-def main(duration: float = 60.0) -> dict:
+def main(duration: float = 60.0, runs: int = 3) -> dict:
+    import statistics
+
+    records = {"skeleton": [], "full": []}
+    ratios = []
+    for _ in range(runs):
+        for kind in ("skeleton", "full"):
+            text = subprocess.run([sys.executable, __file__, "--child", kind, str(duration)], capture_output=True,
+                                  text=True, check=True).stdout.strip().splitlines()[-1]
+            records[kind].append(json.loads(text))
+        ratios.append(records["full"][-1]["wall_s"] / records["skeleton"][-1]["wall_s"])
     out = {}
-    for kind in ("skeleton", "full"):
-        text = subprocess.run([sys.executable, __file__, "--child", kind, str(duration)], capture_output=True,
-                              text=True, check=True).stdout.strip().splitlines()[-1]
-        out[kind] = json.loads(text)
-        r = out[kind]
-        print(f"{kind:9s}: {r['simulated_s']:.0f} s simulated in {r['wall_s']:.1f} s, real-time factor "
-              f"{r['real_time_factor']:.2f}, peak memory {r['peak_memory_mib']:.0f} MiB")
-    ratio = out["full"]["wall_s"] / out["skeleton"]["wall_s"]
-    print(f"full / skeleton wall time: {ratio:.1f} (targets: real-time factor >= 5, ratio <= 2, memory < 1 GB)")
-    out["ratio"] = ratio
+    for kind, rows in records.items():
+        wall = statistics.median(r["wall_s"] for r in rows)
+        out[kind] = {"wall_s": wall, "simulated_s": rows[0]["simulated_s"], "real_time_factor": rows[0]["simulated_s"] / wall,
+                     "peak_memory_mib": max(r["peak_memory_mib"] for r in rows), "runs": rows}
+        print(f"{kind:9s}: {duration:.0f} s simulated in {wall:.1f} s (median of {runs}), real-time factor "
+              f"{out[kind]['real_time_factor']:.2f}, peak memory {out[kind]['peak_memory_mib']:.0f} MiB")
+    out["ratio"] = statistics.median(ratios)
+    print(f"full / skeleton wall time: {out['ratio']:.2f} (median of per-run ratios; targets: real-time factor >= 5, "
+          "ratio <= 2, memory < 1 GB)")
     return out
 
 
@@ -79,4 +90,4 @@ if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
         child(sys.argv[2], float(sys.argv[3]))
     else:
-        main(float(sys.argv[1]) if len(sys.argv) > 1 else 60.0)
+        main(float(sys.argv[1]) if len(sys.argv) > 1 else 60.0, int(sys.argv[2]) if len(sys.argv) > 2 else 3)
