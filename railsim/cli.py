@@ -78,7 +78,8 @@ def _parser() -> argparse.ArgumentParser:
 
     stability = commands.add_parser("stability", help="root locus over speed and the linear (and nonlinear) critical speed")
     stability.add_argument("file", type=Path, help="vehicle or scenario YAML")
-    stability.add_argument("--speeds", required=True, help="speed range, e.g. '20..100 m/s' or '100..400 km/h'")
+    stability.add_argument("--speeds", required=True, nargs="+", metavar="RANGE",
+                           help="speed range, e.g. 20..100 m/s or '100..400 km/h'")
     stability.add_argument("--points", type=int, default=17, help="speeds in the range (default 17)")
     stability.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
     stability.add_argument("-o", "--output", type=Path, help="also write stability.json and the plots here")
@@ -286,7 +287,7 @@ def _stability(arguments) -> int:
     from railsim.modesjob import parse_quantity, parse_speed_range, run_stability
 
     how, max_frequency = _linearisation(arguments)
-    speeds = parse_speed_range(arguments.speeds)
+    speeds = parse_speed_range(" ".join(arguments.speeds))
     if arguments.points < 2:
         raise InputError(f"--points: expected at least 2, got {arguments.points}")
     nonlinear = None

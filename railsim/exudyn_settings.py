@@ -24,4 +24,8 @@ def solver_settings(end_time: float, steps: int, sample_period: float | None = N
         settings.solution.sensors.writePeriod = sample_period
     settings.show.statistics = False
     settings.parallel.numberOfThreads = 1
+    # explicit solvers: acceleration sensors take the last stage's accelerations instead of one more
+    # right-hand-side evaluation per step (4 instead of 5 with RK44). On the reference run the floor
+    # accelerations differ by 7e-6 relative r.m.s. and N_MV, Wz and Y/Q agree to four digits; 14 % faster.
+    settings.timeIntegration.explicit.computeEndOfStepAccelerations = False
     return settings

@@ -31,6 +31,7 @@ from railsim.wheelrail.forces import ContactArrays, ContactParameters
 _OVT = exu.OutputVariableType
 WHEEL_LIFT_LIMIT = 0.999  # dQ/Q0 beyond this on a wheel for 2 m of track counts as derailment by lift
 Y_OVER_Q_DERAILMENT = 1.2  # sustained over 2 m: flange climbing
+WHEEL_COLUMNS = [3, 4, 0]  # Y, Q and N among railsim.wheelrail.kernel.DETAILS
 
 
 def vehicle_parameters(spec) -> VehicleParameters:
@@ -145,8 +146,11 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     spring_sensors = [spring.add_sensors(mbs, ii, **store) for spring in model.air_springs]
     for name, item, _ in model.suspension:
         for kind, variable in (("force", _OVT.ForceLocal), ("displacement", _OVT.DisplacementLocal)):
-            sensors[f"{name}:{kind}"] = mbs.AddSensor(ii.SensorObject(objectNumber=item, outputVariableType=variable,
-                                                                     **store))
+            # only for channels the output asks for (each sensor costs in every sample)
+            wanted = [f"{name}_{kind}_{axis}_{'n' if kind == 'force' else 'm'}" for axis in "xyz"]
+            if any(fnmatch.fnmatchcase(key, pattern) for key in wanted for pattern in scenario.output.channels):
+                sensors[f"{name}:{kind}"] = mbs.AddSensor(ii.SensorObject(objectNumber=item, outputVariableType=variable,
+                                                                         **store))
 
     wheel_records, spring_records = [], []
     compiled_springs = model.compiled is not None and model.compiled.spring_count > 0
@@ -160,19 +164,22 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         if t + 1e-12 < state["next"]:
             return True
         state["next"] += period
-        row = [t]
         q0 = params.static_wheel_load()
-        if model.compiled is not None:  # one evaluation serves the air springs' and the wheels' outputs
-            states = model.compiled.evaluate_now(mbs_)
+        compiled = model.compiled
+        if compiled is not None:  # one evaluation serves the air springs' and the wheels' outputs
+            states = compiled.evaluate_now(mbs_)
             if compiled_springs:
-                spring_records.append(model.compiled.spring_outputs(states))
-        wheels = [d for element in model.elements  # front to back, left then right
-                  for d in (element.wheel_details() if element is model.compiled else element.details_at(mbs_))]
-        for index, d in enumerate(wheels):
-            row += [d["Y"], d["Q"], d["normal_force"]]
-            state["lift"][index] = state["lift"][index] + 1 if (q0 - d["Q"]) / q0 > WHEEL_LIFT_LIMIT else 0
-            ratio = abs(d["Y"]) / max(d["Q"], 1.0)
-            state["climb"][index] = state["climb"][index] + 1 if ratio > Y_OVER_Q_DERAILMENT else 0
+                spring_records.append(compiled.spring_array(states))
+        if compiled is not None and compiled.contact is not None:
+            wheels = compiled.details.reshape(-1, 6)[:, WHEEL_COLUMNS]
+        else:
+            wheels = np.array([[d["Y"], d["Q"], d["normal_force"]] for element in model.elements
+                               for d in element.details_at(mbs_)])
+        # per wheel, front to back, left then right: Y, Q, N
+        y, q = wheels[:, 0], wheels[:, 1]
+        state["lift"] = np.where((q0 - q) / q0 > WHEEL_LIFT_LIMIT, state["lift"] + 1, 0)
+        state["climb"] = np.where(np.abs(y) / np.maximum(q, 1.0) > Y_OVER_Q_DERAILMENT, state["climb"] + 1, 0)
+        row = np.concatenate([[t], wheels.ravel()])
         wheel_records.append(row)
         position = mbs_.GetNodeOutput(model.carbody["node"], _OVT.Position)
         if not np.all(np.isfinite(row)) or not np.all(np.isfinite(position)):
@@ -240,9 +247,12 @@ def _channels(model, sensors, spring_sensors, wheel_records, spring_records=()):
         channels[f"wheelset{k + 1}_lateral_m"], units[f"wheelset{k + 1}_lateral_m"] = pos[:, 2], "m"
     springs = [spring.channels(mbs, sens) for spring, sens in zip(model.air_springs, spring_sensors)]
     if spring_records:  # compiled air springs: sampled with the wheel records
+        records = np.full((n,) + spring_records[0].shape, np.nan)
         count = min(len(spring_records), n)
-        springs = [{key: np.array([row[j][key] for row in spring_records[:count]] + [np.nan] * (n - count))
-                    for key in spring_records[0][j]} for j in range(len(spring_records[0]))]
+        records[:count] = np.array(spring_records[:count])
+        springs = [{key: records[:, j, c] for c, key in enumerate(model.compiled.SPRING_CHANNELS)
+                    if key != "air_mass_displacement_m" or model.compiled.has_air_mass(j)}
+                   for j in range(records.shape[1])]
     for j, data in enumerate(springs):
         for key, unit in (("force_z_n", "N"), ("compression_z_m", "m"), ("deflection_y_m", "m"), ("z2_z_m", "m"),
                           ("air_mass_displacement_m", "m")):
@@ -251,6 +261,8 @@ def _channels(model, sensors, spring_sensors, wheel_records, spring_records=()):
                 channels[name], units[name] = data[key][:n], unit
     for name, _, axes in model.suspension:
         for kind, unit in (("force", "N"), ("displacement", "m")):
+            if f"{name}:{kind}" not in sensors:
+                continue
             data = mbs.GetSensorStoredData(sensors[f"{name}:{kind}"])[:n, 1:4]
             # joint component j is sign x bogie component b: channels in the bogie's axes (x forward, y left, z up)
             for j, (b, sign) in enumerate(axes):

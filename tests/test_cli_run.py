@@ -35,3 +35,16 @@ def test_short_run_writes_everything(tmp_path, capsys):
 def test_track_too_short_is_an_input_error(tmp_path, capsys):
     assert main(["run", str(SCENARIO), "-o", str(tmp_path / "run"), "--set", "scenario.duration=100"]) == 2
     assert "the run needs" in capsys.readouterr().err
+
+
+def test_output_channels_choose_what_is_recorded(tmp_path):
+    # only the channels asked for are written (and their sensors only are added), plus time
+    out = tmp_path / "run"
+    patterns = '["floor_centre_*", "bogie1_yaw_damper_left_force_x_n", "air_spring1_force_z_n"]'
+    assert main(["run", str(SCENARIO), "-o", str(out), "--set", "scenario.duration=2", "--set",
+                 f"scenario.output.channels={patterns}", "--no-progress"]) == 0
+    channels, units = read_timeseries(out / "timeseries.h5")
+    assert set(channels) == {"time_s", "floor_centre_ax_mps2", "floor_centre_ay_mps2", "floor_centre_az_mps2",
+                             "bogie1_yaw_damper_left_force_x_n", "air_spring1_force_z_n"}
+    assert units["bogie1_yaw_damper_left_force_x_n"] == "N"
+    assert len(channels["bogie1_yaw_damper_left_force_x_n"]) == len(channels["time_s"])

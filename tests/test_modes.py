@@ -219,7 +219,7 @@ def test_cli_modes_json_and_errors(capsys, tmp_path):
 
 
 def test_cli_stability_finds_the_conical_critical_speed(capsys, tmp_path):
-    arguments = ["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "60..100 m/s",
+    arguments = ["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "60..100", "m/s",
                  "--points", "5", "--no-progress", "-o", str(tmp_path), "--set", "vehicle.contact.model=conical",
                  "--set", "vehicle.contact.conicity=0.2", "--set", "vehicle.contact.creep_law=linear"]
     assert main(arguments) == 0

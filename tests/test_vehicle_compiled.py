@@ -54,9 +54,8 @@ def _run(scenario, compiled: bool, duration: float = 1.0):
     assert mbs.SolveDynamic(solver_settings(duration, int(duration * 1000), 0.01), solverType=exu.DynamicSolverType.RK44)
     wheels = [d["Q"] for e in model.elements for d in e.details_at(mbs)]
     if model.compiled is not None and model.compiled.spring_count:
-        springs = [o["force_z_n"] for o in model.compiled.spring_outputs(model.compiled.evaluate_now(mbs))]
+        springs = list(model.compiled.spring_array(model.compiled.evaluate_now(mbs))[:, 0])
     else:
-        springs = [spring.channels(mbs, {})["force_z_n"] if False else None for spring in model.air_springs]
         springs = [-mbs.GetObjectOutput(s.connector, exu.OutputVariableType.ForceLocal)[2] for s in model.air_springs]
     return model, np.array([mbs.GetSensorStoredData(s)[:, 1:] for s in sensors]), wheels, springs
 

@@ -94,19 +94,6 @@ def _joints(references, q, v, indices, springs, locals_, out_d, out_rot, out_vel
 
 
 @njit(cache=True)
-def air_spring_rates(references, q, v, indices, springs, locals_, parameters, states):
-    n = springs.shape[0]
-    d, rot, vel = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
-    arms0, arms1, frames = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
-    _joints(references, q, v, indices, springs, locals_, d, rot, vel, arms0, arms1, frames)
-    rates = np.zeros(n * air.STATES)
-    for k in range(n):
-        air.state_rates(parameters[k], d[k], vel[k], states[k * air.STATES:(k + 1) * air.STATES],
-                        rates[k * air.STATES:(k + 1) * air.STATES])
-    return rates
-
-
-@njit(cache=True)
 def _add_wrench(generalised, j, rotation, force, torque):
     """Global force and torque (about the body's centre) as generalised forces of a Lie-group node."""
     for m in range(3):
@@ -115,7 +102,8 @@ def _add_wrench(generalised, j, rotation, force, torque):
 
 
 @njit(cache=True)
-def air_spring_forces(references, q, v, indices, springs, locals_, parameters, states, generalised, joint_out):
+def air_springs(references, q, v, indices, springs, locals_, parameters, states, generalised, joint_out, rates):
+    """Forces of every air spring added to ``generalised``, their joint quantities, and the state rates."""
     n = springs.shape[0]
     d, rot, vel = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     arms0, arms1, frames = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
@@ -123,6 +111,8 @@ def air_spring_forces(references, q, v, indices, springs, locals_, parameters, s
     local = np.zeros(6)
     force, torque, f, moment = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
     for k in range(n):
+        air.state_rates(parameters[k], d[k], vel[k], states[k * air.STATES:(k + 1) * air.STATES],
+                        rates[k * air.STATES:(k + 1) * air.STATES])
         air.joint_force(parameters[k], d[k], rot[k], states[k * air.STATES:(k + 1) * air.STATES], local)
         a0 = frames[k]
         for m in range(3):
@@ -177,15 +167,14 @@ def _generalised(q, v, references, slot_indices, wheelsets, rail_table, rail_ste
     joints = np.zeros((springs.shape[0], 12))  # force (6), displacement (3), rotation (3), joint frame
     rates = np.zeros(states.shape[0])
     if springs.shape[0]:
-        air_spring_forces(references, q, v, slot_indices, springs, locals_, parameters, states, generalised, joints)
-        rates = air_spring_rates(references, q, v, slot_indices, springs, locals_, parameters, states)
+        air_springs(references, q, v, slot_indices, springs, locals_, parameters, states, generalised, joints, rates)
     return generalised, details, joints, rates
 
 
 @njit(cache=True)
-def _same(a, b, c, d, e, f):
-    """a == b and c == d and e == f, elementwise and in length."""
-    for x, y in ((a, b), (c, d), (e, f)):
+def _same(a, b, c, d):
+    """a == b and c == d, elementwise and in length."""
+    for x, y in ((a, b), (c, d)):
         if x.shape[0] != y.shape[0]:
             return False
         for i in range(x.shape[0]):
@@ -233,17 +222,17 @@ class CompiledForces:
 
         # Exudyn evaluates the ODE1 rates of a stage just before its ODE2 forces. The rates callback, which
         # must read the bodies' state anyway, evaluates the forces too and leaves them for the force
-        # callback; that one uses them only if its coordinates, velocities and the air-spring states are
-        # exactly those, and evaluates afresh otherwise.
+        # callback. That one uses them if its coordinates and velocities are exactly those (the states
+        # of that stage came with the rates call), and evaluates afresh otherwise, reading the states.
         self._cache = None
 
         def forces(mbs_, t, item, q, q_t):
-            self._resolve()
-            states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count] if count else None
             cache = self._cache
             q, q_t = np.asarray(q), np.asarray(q_t)
-            if cache is not None and _same(cache[0], q, cache[1], q_t, cache[2], states if count else _NO_STATES):
-                return cache[3]
+            if cache is not None and _same(cache[0], q, cache[1], q_t):
+                return cache[2]
+            self._resolve()
+            states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count] if count else None
             return self._forces(q, q_t, states)[0].tolist()
 
         self.object = mbs.AddObject(ObjectGenericODE2(nodeNumbers=self.nodes, forceUserFunction=forces))
@@ -259,7 +248,7 @@ class CompiledForces:
                 v = np.asarray(data.GetODE2Coordinates_t(current))[self._gather]
                 s = np.asarray(s)
                 generalised, rates = self._forces(q, v, s)
-                self._cache = (q, v, s, generalised.tolist())
+                self._cache = (q, v, generalised.tolist())
                 return rates.tolist()
 
             mbs.AddObject(ObjectGenericODE1(nodeNumbers=[self.state_node], rhsUserFunction=rates))
@@ -295,18 +284,16 @@ class CompiledForces:
         self._forces(q_all[gather], v_all[gather], states)
         return states
 
-    def spring_outputs(self, states) -> list:
-        """Per air spring, the channels of AirSpringConnector.channels at the last evaluation (SI)."""
-        out = []
-        for k in range(self.spring_count):
-            joint, v = self.joints[k], self.parameters[k]
-            s = states[k * air.STATES:(k + 1) * air.STATES]
-            record = {"force_z_n": -joint[2], "compression_z_m": v[air.HEIGHT] - joint[8], "deflection_y_m": joint[7],
-                      "z2_z_m": s[2]}
-            if v[air.HAS_AIR_MASS] > 0:
-                record["air_mass_displacement_m"] = s[5]
-            out.append({key: float(value) for key, value in record.items()})
-        return out
+    SPRING_CHANNELS = ("force_z_n", "compression_z_m", "deflection_y_m", "z2_z_m", "air_mass_displacement_m")
+
+    def spring_array(self, states) -> np.ndarray:
+        """(springs, SPRING_CHANNELS) at the last evaluation, as AirSpringConnector.channels names them (SI)."""
+        joints, s = self.joints, states.reshape(self.spring_count, air.STATES)
+        return np.column_stack([-joints[:, 2], self.parameters[:, air.HEIGHT] - joints[:, 8], joints[:, 7],
+                                s[:, 2], s[:, 5]])
+
+    def has_air_mass(self, spring: int) -> bool:
+        return bool(self.parameters[spring, air.HAS_AIR_MASS] > 0)
 
     def wheel_details(self) -> list:
         """Per-wheel quantities of the last evaluation, wheelsets front to back, left then right."""
