@@ -29,19 +29,17 @@ from numba import njit
 from railsim.airspring import kernel as air
 from railsim.track.rails import rail_displacement
 from railsim.wheelrail import kernel as wr
-from railsim.wheelrail.kernel import rotation_from_vector
+from railsim.wheelrail.kernel import rotation_into
 
 
 @njit(cache=True)
 def _pose(reference, q, v, j, position, rotation, velocity, omega):
-    r = rotation_from_vector(q[j + 3], q[j + 4], q[j + 5])
+    rotation_into(q[j + 3], q[j + 4], q[j + 5], rotation)
     for m in range(3):
         position[m] = reference[m] + q[j + m]
         velocity[m] = v[j + m]
     for m in range(3):
-        omega[m] = r[m, 0] * v[j + 3] + r[m, 1] * v[j + 4] + r[m, 2] * v[j + 5]
-        for n in range(3):
-            rotation[m, n] = r[m, n]
+        omega[m] = rotation[m, 0] * v[j + 3] + rotation[m, 1] * v[j + 4] + rotation[m, 2] * v[j + 5]
 
 
 @njit(cache=True)
@@ -75,22 +73,23 @@ def _tait_bryan(r0, r1, angles):
 
 
 @njit(cache=True)
-def _joints(references, q, v, indices, springs, locals_, out_d, out_rot, out_vel, arms0, arms1, rotations0):
-    """Joint displacement, rotation and velocity of every spring; the lever arms and bogie frames."""
-    p0, p1, r0, r1 = np.zeros(3), np.zeros(3), np.zeros((3, 3)), np.zeros((3, 3))
-    v0, v1, w0, w1 = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
-    m0, m1, mv0, mv1 = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+def _joints(references, q, v, indices, springs, locals_, out_d, out_rot, out_vel, arms0, arms1, rotations):
+    """Joint displacement, rotation and velocity of every spring, the lever arms, and the rotation of
+    every body slot the springs use (``rotations``, one pose per body)."""
+    bodies = rotations.shape[0]
+    positions, velocities, omegas = np.empty((bodies, 3)), np.empty((bodies, 3)), np.empty((bodies, 3))
+    for b in range(bodies):
+        _pose(references[b], q, v, indices[b], positions[b], rotations[b], velocities[b], omegas[b])
+    m0, m1, mv0, mv1 = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
     for k in range(springs.shape[0]):
         b, c = springs[k, 0], springs[k, 1]  # body slots of the bogie and carbody sides
-        _pose(references[b], q, v, indices[b], p0, r0, v0, w0)
-        _pose(references[c], q, v, indices[c], p1, r1, v1, w1)
-        _marker(p0, r0, v0, w0, locals_[k, 0], m0, mv0, arms0[k])
-        _marker(p1, r1, v1, w1, locals_[k, 1], m1, mv1, arms1[k])
+        r0, r1 = rotations[b], rotations[c]
+        _marker(positions[b], r0, velocities[b], omegas[b], locals_[k, 0], m0, mv0, arms0[k])
+        _marker(positions[c], r1, velocities[c], omegas[c], locals_[k, 1], m1, mv1, arms1[k])
         for m in range(3):
             out_d[k, m] = r0[0, m] * (m1[0] - m0[0]) + r0[1, m] * (m1[1] - m0[1]) + r0[2, m] * (m1[2] - m0[2])
             out_vel[k, m] = r0[0, m] * (mv1[0] - mv0[0]) + r0[1, m] * (mv1[1] - mv0[1]) + r0[2, m] * (mv1[2] - mv0[2])
         _tait_bryan(r0, r1, out_rot[k])
-        rotations0[k] = r0
 
 
 @njit(cache=True)
@@ -105,16 +104,17 @@ def _add_wrench(generalised, j, rotation, force, torque):
 def air_springs(references, q, v, indices, springs, locals_, parameters, states, generalised, joint_out, rates):
     """Forces of every air spring added to ``generalised``, their joint quantities, and the state rates."""
     n = springs.shape[0]
-    d, rot, vel = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
-    arms0, arms1, frames = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3, 3))
-    _joints(references, q, v, indices, springs, locals_, d, rot, vel, arms0, arms1, frames)
+    d, rot, vel = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, 3))
+    arms0, arms1 = np.empty((n, 3)), np.empty((n, 3))
+    rotations = np.empty((springs.max() + 1, 3, 3))
+    _joints(references, q, v, indices, springs, locals_, d, rot, vel, arms0, arms1, rotations)
     local = np.zeros(6)
     force, torque, f, moment = np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
     for k in range(n):
         air.state_rates(parameters[k], d[k], vel[k], states[k * air.STATES:(k + 1) * air.STATES],
                         rates[k * air.STATES:(k + 1) * air.STATES])
         air.joint_force(parameters[k], d[k], rot[k], states[k * air.STATES:(k + 1) * air.STATES], local)
-        a0 = frames[k]
+        a0 = rotations[springs[k, 0]]
         for m in range(3):
             force[m] = a0[m, 0] * local[0] + a0[m, 1] * local[1] + a0[m, 2] * local[2]
             torque[m] = a0[m, 0] * local[3] + a0[m, 1] * local[4] + a0[m, 2] * local[5]
@@ -122,7 +122,7 @@ def air_springs(references, q, v, indices, springs, locals_, parameters, states,
             body = springs[k, side]
             sign = -1.0 if side == 1 else 1.0  # tension-positive: a stretched spring pulls the carbody side back
             arm = arms1[k] if side == 1 else arms0[k]
-            r = rotation_from_vector(q[indices[body] + 3], q[indices[body] + 4], q[indices[body] + 5])
+            r = rotations[body]
             for m in range(3):
                 f[m] = sign * force[m]
             moment[0] = sign * torque[0] + arm[1] * f[2] - arm[2] * f[1]
@@ -160,9 +160,10 @@ def _generalised(q, v, references, slot_indices, wheelsets, rail_table, rail_ste
         forces, torques, details = wr.vehicle_forces(grid, lift_roll, packed, shear, friction, law, normal_damping,
                                                      minimum_speed, height, nominal_spin, references[wheelsets], q, v,
                                                      slot_indices[wheelsets], rails)
+        rotation = np.empty((3, 3))
         for k in range(n):
             j = slot_indices[wheelsets[k]]
-            rotation = rotation_from_vector(q[j + 3], q[j + 4], q[j + 5])
+            rotation_into(q[j + 3], q[j + 4], q[j + 5], rotation)
             _add_wrench(generalised, j, rotation, forces[k], torques[k])
     joints = np.zeros((springs.shape[0], 12))  # force (6), displacement (3), rotation (3), joint frame
     rates = np.zeros(states.shape[0])

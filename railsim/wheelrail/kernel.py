@@ -19,12 +19,14 @@ DETAILS = ("normal_force", "longitudinal_force", "lateral_force", "Y", "Q", "pen
 
 
 @njit(cache=True)
-def rotation_from_vector(v0, v1, v2):
-    """Rodrigues: the rotation matrix of rotation vector (v0, v1, v2)."""
+def rotation_into(v0, v1, v2, r):
+    """Rodrigues: write the rotation matrix of rotation vector (v0, v1, v2) into r (3, 3)."""
     angle = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
-    r = np.eye(3)
     if angle < 1e-14:
-        return r
+        for i in range(3):
+            for j in range(3):
+                r[i, j] = 1.0 if i == j else 0.0
+        return
     k0, k1, k2 = v0 / angle, v1 / angle, v2 / angle
     s, c = math.sin(angle), 1.0 - math.cos(angle)
     r[0, 0] = 1.0 - c * (k1 * k1 + k2 * k2)
@@ -36,6 +38,13 @@ def rotation_from_vector(v0, v1, v2):
     r[2, 0] = -s * k1 + c * k0 * k2
     r[2, 1] = s * k0 + c * k1 * k2
     r[2, 2] = 1.0 - c * (k0 * k0 + k1 * k1)
+
+
+@njit(cache=True)
+def rotation_from_vector(v0, v1, v2):
+    """Rodrigues: the rotation matrix of rotation vector (v0, v1, v2)."""
+    r = np.empty((3, 3))
+    rotation_into(v0, v1, v2, r)
     return r
 
 
@@ -127,9 +136,10 @@ def vehicle_forces(grid, lift_roll, packed, shear, friction, law, normal_damping
     position = np.zeros(3)
     velocity = np.zeros(3)
     omega = np.zeros(3)
+    rotation = np.empty((3, 3))
     for k in range(n):
         j = indices[k]
-        rotation = rotation_from_vector(q[j + 3], q[j + 4], q[j + 5])
+        rotation_into(q[j + 3], q[j + 4], q[j + 5], rotation)
         for m in range(3):
             position[m] = reference[k, m] + q[j + m]
             velocity[m] = v[j + m]
