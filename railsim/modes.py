@@ -293,8 +293,7 @@ def linear_vehicle(spec, speed: float, how: Linearisation = Linearisation()):
         conicity = spec.contact.conicity
     else:
         conicity = float(equivalent_conicity(simulation.contact_table_of(spec), [how.conicity_amplitude])[0])
-    base = simulation._contact_arrays(*simulation._contact_key(spec))
-    arrays = ContactArrays.conical(base, conicity, params.wheel_radius)
+    arrays = ContactArrays.conical(simulation.profile_contact_arrays(spec), conicity, params.wheel_radius)
     model = build_vehicle(params, arrays, simulation.contact_parameters(spec, "linear"), speed, None, True, spin=False)
     return model, conicity
 

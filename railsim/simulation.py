@@ -54,10 +54,15 @@ def vehicle_parameters(spec) -> VehicleParameters:
 
 def contact_arrays(spec) -> ContactArrays:
     """The wheel-rail contact arrays of a vehicle spec: its profile pair, or conical wheels."""
-    arrays = _contact_arrays(*_contact_key(spec))
+    arrays = profile_contact_arrays(spec)
     if spec.contact.model == "conical":
         return ContactArrays.conical(arrays, spec.contact.conicity, spec.geometry.wheel_radius)
     return arrays
+
+
+def profile_contact_arrays(spec) -> ContactArrays:
+    """The contact arrays of the vehicle's profile pair, whatever its contact model (cached per process)."""
+    return _contact_arrays(*_contact_key(spec))
 
 
 def contact_table_of(spec):

@@ -1,12 +1,12 @@
 """The vehicle's costly force elements in two compiled callbacks per solver stage.
 
 The wheel-rail contact of all wheelsets (wheelrail.kernel) and all air springs (airspring.kernel)
-act through one ``ObjectGenericODE2`` spanning the body nodes, whose force callback gets the
-coordinates and velocities as arguments. The air springs' internal states live in one
-``NodeGenericODE1`` whose rate callback reads the bodies' state once. Each callback is one
-numba call, instead of the 8 Python callbacks and 16 state reads of the wheel-rail elements and
-the 8 callbacks and 8 reads of the air-spring connectors (the readable references, which
-tests/test_vehicle_compiled.py compares this to).
+act through one ``ObjectGenericODE2`` spanning the body nodes. The air springs' internal states
+live in one ``NodeGenericODE1``. Its rate callback, which Exudyn calls first in every stage, reads
+the bodies' state once and evaluates rates and forces in one numba call; the force callback then
+returns those forces. That replaces the 8 Python callbacks and 16 state reads of the wheel-rail
+elements and the 8 callbacks and 12 reads of the air-spring connectors (the readable references,
+which tests/test_vehicle_compiled.py compares this to).
 
 For rotation-vector Lie-group nodes (explicit solvers): their coordinates are the displacement and
 the rotation vector, their velocities the velocity and the local angular velocity, and the
@@ -248,9 +248,9 @@ class CompiledForces:
                 q = np.asarray(data.GetODE2Coordinates(current))[self._gather]
                 v = np.asarray(data.GetODE2Coordinates_t(current))[self._gather]
                 s = np.asarray(s)
-                generalised, rates = self._forces(q, v, s)
+                generalised, state_rates = self._forces(q, v, s)
                 self._cache = (q, v, generalised.tolist())
-                return rates.tolist()
+                return state_rates.tolist()
 
             mbs.AddObject(ObjectGenericODE1(nodeNumbers=[self.state_node], rhsUserFunction=rates))
             self._callbacks.append(rates)
