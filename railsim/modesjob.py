@@ -39,7 +39,7 @@ def load_vehicle(path, overrides=()):
     found = load_vehicles(path, overrides)
     if len(found) != 1:
         raise InputError(f"{path}:1: has {len(found)} variants; stability takes one vehicle "
-                         "(a file without variants, or choose with --set)")
+                         "(give it a file without variants, e.g. the variant's values written into one file)")
     return found[0][1:]
 
 
