@@ -173,9 +173,9 @@ def _generalised(q, v, references, slot_indices, wheelsets, rail_table, rail_ste
 
 
 @njit(cache=True)
-def _same(a, b, c, d):
-    """a == b and c == d, elementwise and in length."""
-    for x, y in ((a, b), (c, d)):
+def _same(a, b, c, d, e, f):
+    """a == b, c == d and e == f, elementwise and in length."""
+    for x, y in ((a, b), (c, d), (e, f)):
         if x.shape[0] != y.shape[0]:
             return False
         for i in range(x.shape[0]):
@@ -225,13 +225,14 @@ class CompiledForces:
         # must read the bodies' state anyway, evaluates the forces too and leaves them for the force
         # callback. That one uses them if its coordinates and velocities are exactly those (the states
         # of that stage came with the rates call), and evaluates afresh otherwise, reading the states.
+        # (_cache: coordinates, velocities, states, forces, rates of the last evaluation.)
         self._cache = None
 
         def forces(mbs_, t, item, q, q_t):
             cache = self._cache
             q, q_t = np.asarray(q), np.asarray(q_t)
-            if cache is not None and _same(cache[0], q, cache[1], q_t):
-                return cache[2]
+            if cache is not None and _same(cache[0], q, cache[1], q_t, _NO_STATES, _NO_STATES):
+                return cache[3]
             self._resolve()
             states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count] if count else None
             return self._forces(q, q_t, states)[0].tolist()
@@ -248,9 +249,14 @@ class CompiledForces:
                 q = np.asarray(data.GetODE2Coordinates(current))[self._gather]
                 v = np.asarray(data.GetODE2Coordinates_t(current))[self._gather]
                 s = np.asarray(s)
+                cache = self._cache
+                # the solver also evaluates the rates at the end of each step, and again at the same state
+                # as the first stage of the next: the second time is a lookup
+                if cache is not None and _same(cache[0], q, cache[1], v, cache[2], s):
+                    return cache[4]
                 generalised, state_rates = self._forces(q, v, s)
-                self._cache = (q, v, generalised.tolist())
-                return state_rates.tolist()
+                self._cache = (q, v, s.copy(), generalised.tolist(), state_rates.tolist())
+                return self._cache[4]
 
             mbs.AddObject(ObjectGenericODE1(nodeNumbers=[self.state_node], rhsUserFunction=rates))
             self._callbacks.append(rates)
