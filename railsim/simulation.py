@@ -214,6 +214,8 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     settings = solver_settings(scenario.run_time, steps, period)
     settings.timeIntegration.newton.relativeTolerance = 1e-6
     settings.timeIntegration.computeLoadsJacobian = 2
+    if model.compiled is not None:  # load (or, the first time ever, compile) the numba kernels untimed
+        model.compiled.evaluate_now(mbs)
     solver_start = time.perf_counter()
     solver = exu.DynamicSolverType.RK44 if explicit else exu.DynamicSolverType.GeneralizedAlpha
     try:
