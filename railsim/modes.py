@@ -20,6 +20,7 @@ Drives railsim.vehicle (as simulation does); reads input through railsim.config 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -47,6 +48,11 @@ class LinearSystem:
     n1: int
     labels: list  # per ODE2 coordinate: (body name, dof index)
     residual: float  # largest |F| at the linearisation point, N (static equilibrium: ~0)
+
+    @functools.cached_property
+    def eigen(self):
+        """(eigenvalues, eigenvectors as columns) of the matrix, computed once."""
+        return np.linalg.eig(self.matrix)
 
 
 @dataclass
@@ -155,7 +161,7 @@ def linearise(mbs, labels: list, invalidate=(), step: float = 1e-7, settle: bool
 
 def eigenmodes(system: LinearSystem, max_frequency: float = math.inf, namer=None) -> list[Mode]:
     """Oscillatory modes (one per complex pair) sorted by frequency, each named by ``namer(mode, system)``."""
-    values, vectors = np.linalg.eig(system.matrix)
+    values, vectors = system.eigen
     modes = []
     for value, vector in zip(values, vectors.T):
         frequency = abs(value) / (2 * math.pi)
@@ -175,7 +181,7 @@ def eigenmodes(system: LinearSystem, max_frequency: float = math.inf, namer=None
 
 
 def real_eigenvalues(system: LinearSystem) -> np.ndarray:
-    values = np.linalg.eigvals(system.matrix)
+    values = system.eigen[0]
     return values[np.abs(values.imag) <= 1e-9 * np.maximum(np.abs(values), 1.0)].real
 
 

@@ -27,11 +27,12 @@ from railsim.track.rails import RailPositions
 from railsim.vehicle.assembly import GRAVITY, Body, VehicleParameters, build_vehicle
 from railsim.wheelrail import Layout, WheelsetOnTrack, contact_table, load
 from railsim.wheelrail.forces import ContactArrays, ContactParameters
+from railsim.wheelrail.kernel import DETAILS
 
 _OVT = exu.OutputVariableType
 WHEEL_LIFT_LIMIT = 0.999  # dQ/Q0 beyond this on a wheel for 2 m of track counts as derailment by lift
 Y_OVER_Q_DERAILMENT = 1.2  # sustained over 2 m: flange climbing
-WHEEL_COLUMNS = [3, 4, 0]  # Y, Q and N among railsim.wheelrail.kernel.DETAILS
+WHEEL_COLUMNS = [DETAILS.index(name) for name in ("Y", "Q", "normal_force")]  # of the compiled contact's details
 
 
 def vehicle_parameters(spec) -> VehicleParameters:
@@ -176,7 +177,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
             if compiled_springs:
                 spring_records.append(compiled.spring_array(states))
         if compiled is not None and compiled.contact is not None:
-            wheels = compiled.details.reshape(-1, 6)[:, WHEEL_COLUMNS]
+            wheels = compiled.details.reshape(-1, len(DETAILS))[:, WHEEL_COLUMNS]
         else:
             wheels = np.array([[d["Y"], d["Q"], d["normal_force"]] for element in model.elements
                                for d in element.details_at(mbs_)])

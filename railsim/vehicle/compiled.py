@@ -233,9 +233,7 @@ class CompiledForces:
             q, q_t = np.asarray(q), np.asarray(q_t)
             if cache is not None and _same(cache[0], q, cache[1], q_t, _NO_STATES, _NO_STATES):
                 return cache[3]
-            self._resolve()
-            states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count] if count else None
-            return self._forces(q, q_t, states)[0].tolist()
+            return self._forces(q, q_t, self._current_states())[0].tolist()
 
         self.object = mbs.AddObject(ObjectGenericODE2(nodeNumbers=self.nodes, forceUserFunction=forces))
         self._callbacks = [forces]
@@ -277,18 +275,23 @@ class CompiledForces:
     def invalidate(self) -> None:
         """Nothing cached between evaluations."""
 
+    def _current_states(self):
+        """The air springs' internal states in the current configuration (None without springs)."""
+        self._resolve()
+        if not self.spring_count:
+            return None
+        count = self.spring_count * air.STATES
+        return np.asarray(self.mbs.systemData.GetODE1Coordinates(exu.ConfigurationType.Current))[
+            self._ode1:self._ode1 + count]
+
     def evaluate_now(self, mbs):
         """Evaluate at the current state; sets ``details`` (wheels) and ``joints`` (air springs)."""
         self._resolve()
         data, current = mbs.systemData, exu.ConfigurationType.Current
         q_all = np.asarray(data.GetODE2Coordinates(current))
         v_all = np.asarray(data.GetODE2Coordinates_t(current))
-        gather = self._gather
-        states = None
-        if self.spring_count:
-            count = self.spring_count * air.STATES
-            states = np.asarray(data.GetODE1Coordinates(current))[self._ode1:self._ode1 + count]
-        self._forces(q_all[gather], v_all[gather], states)
+        states = self._current_states()
+        self._forces(q_all[self._gather], v_all[self._gather], states)
         return states
 
     SPRING_CHANNELS = ("force_z_n", "compression_z_m", "deflection_y_m", "z2_z_m", "air_mass_displacement_m")
