@@ -332,6 +332,18 @@ def initial_states(c: CircuitParameters, static_loads, reservoir_pressures=None)
 # ---------------------------------------------------------------- compiled laws
 
 
+def gas_pressure(mass, gas_rt, volume):
+    """Absolute pressure of an air mass in a volume, p = m R T / V (ideal gas at the circuit's temperature), Pa.
+
+    A plain function on floats or numpy arrays (mass in kg, R T in J/kg, volume in m^3); the compiled circuit
+    evaluates it inline (``_gas_pressure``), and the run's channels from the recorded air masses.
+    """
+    return mass * gas_rt / volume
+
+
+_gas_pressure = njit(cache=True, inline="always")(gas_pressure)
+
+
 @njit(cache=True)
 def orifice_mass_flow(conductance, critical_ratio, p1, p2, density_factor):
     """Mass flow (kg/s) from side 1 to side 2 through an ISO 6358 orifice (negative: from 2 to 1).
@@ -419,7 +431,7 @@ def _evaluate(params, time, deflections, states, out_rates, out_springs, out_flo
         s = STATES_PER_SPRING * k
         z = deflections[k]
         pa, area = params[o + S_P_ATM], params[o + S_AREA]
-        p = states[s + MASS_STATE] * rt / params[o + S_VOLUME]
+        p = _gas_pressure(states[s + MASS_STATE], rt, params[o + S_VOLUME])
         deflated = time >= params[o + S_FAILURE_TIME]
         inflow = 0.0
         if params[o + S_LEVELLING] > 0.0:
@@ -439,7 +451,7 @@ def _evaluate(params, time, deflections, states, out_rates, out_springs, out_flo
         j = int(params[o + S_RESERVOIR])
         q = 0.0
         if j >= 0:
-            p_res = states[state_base + j] * rt / params[res_base + j * RESERVOIR_SIZE + R_VOLUME]
+            p_res = _gas_pressure(states[state_base + j], rt, params[res_base + j * RESERVOIR_SIZE + R_VOLUME])
             q = orifice_mass_flow(params[o + S_LINK_C], params[o + S_LINK_B], p_res, p, rho)
             out_rates[state_base + j] -= q
             inflow += q
@@ -468,8 +480,10 @@ def _evaluate(params, time, deflections, states, out_rates, out_springs, out_flo
     for d in range(n_dif):
         b = dif_base + d * DIFFERENTIAL_SIZE
         left, right = int(params[b + D_LEFT]), int(params[b + D_RIGHT])
-        p_left = states[STATES_PER_SPRING * left + MASS_STATE] * rt / params[HEADER + left * SPRING_SIZE + S_VOLUME]
-        p_right = states[STATES_PER_SPRING * right + MASS_STATE] * rt / params[HEADER + right * SPRING_SIZE + S_VOLUME]
+        p_left = _gas_pressure(states[STATES_PER_SPRING * left + MASS_STATE], rt,
+                                params[HEADER + left * SPRING_SIZE + S_VOLUME])
+        p_right = _gas_pressure(states[STATES_PER_SPRING * right + MASS_STATE], rt,
+                                 params[HEADER + right * SPRING_SIZE + S_VOLUME])
         x = differential_opening(p_left - p_right, params[b + D_SET], params[b + D_BAND])
         if x == 0.0:
             continue

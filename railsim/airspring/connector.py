@@ -7,10 +7,11 @@ Layout (per air spring)
 * ``ObjectConnectorRigidBodySpringDamper`` between a marker on the bogie side (marker 0) and
   one on the carbody side (marker 1). Its user function returns the full 6-D force/torque in
   the joint frame (the bogie-side marker frame): vertical eq. 3, horizontal eq. 4-5, bending
-  and torsion, all evaluated by the plain functions of ``model.py``.
+  and torsion, all evaluated by ``law.joint_force`` (the plain functions that model.py and
+  kernel.py evaluate too).
 * The internal states [z2_x, z2_y, z2_z, u_x, u_y, w_s, w_s']: one ``NodeGenericODE1`` and an
-  ``ObjectGenericODE1`` whose right-hand side is model.haupt_sedlan_rate, model.maxwell_rate and,
-  for the air mass, w_s' and model.air_mass_acceleration (eq. 3 written as two first-order
+  ``ObjectGenericODE1`` whose right-hand side is ``law.state_rates``: the Haupt & Sedlan and
+  Maxwell rates and, for the air mass, w_s' and its acceleration (eq. 3 written as two first-order
   equations; without a reservoir the last two are omitted). Integrated by the solver with the
   bodies, never updated by hand.
 
@@ -28,13 +29,13 @@ import exudyn as exu
 import numpy as np
 from exudyn.itemInterface import NodeGenericODE1, ObjectConnectorRigidBodySpringDamper, ObjectGenericODE1
 
-from railsim.airspring import model
+from railsim.airspring import law, model
 from railsim.airspring.parameters import AirSpringParameters
 
 _OVT = exu.OutputVariableType
 
-# index of each internal state in the ODE1 node; the air-mass pair only with a reservoir
-Z2_X, Z2_Y, Z2_Z, U_X, U_Y, W_S, W_S_DOT = range(7)
+# index of each internal state in the ODE1 node (law.py's order); the air-mass pair only with a reservoir
+Z2_X, Z2_Y, Z2_Z, U_X, U_Y, W_S, W_S_DOT = law.Z2_X, law.Z2_Y, law.Z2_Z, law.U_X, law.U_Y, law.W_S, law.W_S_DOT
 STATE_CHANNELS = ("z2_x_m", "z2_y_m", "z2_z_m", "u_x_m", "u_y_m",
                   "air_mass_displacement_m", "air_mass_velocity_mps")
 
@@ -69,6 +70,14 @@ class AirSpringConnector:
         self.static_force = static_force
         self.name = name
         hs = p.haupt_sedlan
+        k_h, c_h, zeta = (0.0, 1.0, 0.0) if hs is None else (hs.stiffness, hs.damping, hs.zeta)
+        # law.joint_force's and law.state_rates's parameters after the joint quantities and states
+        force_parameters = (height, static_force, p.elastic_stiffness_z, p.volume_stiffness_z, p.has_air_mass,
+                            p.elastic_stiffness_h, p.tilt_coupling_h, p.has_horizontal_maxwell, p.maxwell_stiffness_h,
+                            hs is not None, k_h, p.bending_stiffness, p.torsional_stiffness)
+        rate_parameters = (height, p.volume_stiffness_z, p.has_air_mass, p.orifice_damping, p.orifice_exponent,
+                           p.air_mass, p.has_horizontal_maxwell, p.maxwell_stiffness_h, p.maxwell_damping_h,
+                           hs is not None, k_h, c_h, zeta)
 
         # first-order states: [z2_x, z2_y, z2_z, u_x, u_y, w_s, w_s'] (the air mass written as two
         # first-order equations, so that one callback serves all internal states)
@@ -81,9 +90,7 @@ class AirSpringConnector:
         get_object = mbs.GetObjectOutput
         coordinates = _OVT.Coordinates
         displacement_local, velocity_local = _OVT.DisplacementLocal, _OVT.VelocityLocal
-        vertical_force, horizontal_force = model.vertical_force, model.horizontal_force
-        k_bend, k_tors, k_ewz = p.bending_stiffness, p.torsional_stiffness, p.tilt_coupling_h
-        has_air_mass = p.has_air_mass
+        joint_force, state_rates = law.joint_force, law.state_rates
 
         # Exudyn evaluates the ODE1 right-hand sides just before the ODE2 forces of the same stage;
         # the rates callback leaves the states it is given for the next force evaluation, which then
@@ -96,45 +103,21 @@ class AirSpringConnector:
             s = seen.pop("q", None)
             if s is None:
                 s = get_node(state_node, coordinates)
-            w_s = s[W_S] if has_air_mass else 0.0
-            x, y = displacement[0], displacement[1]
-            roll, pitch = rotation[0], rotation[1]
-            # the tilt of the carbody side towards +x is +pitch, towards +y it is -roll
-            f_z = vertical_force(height - displacement[2], w_s, s[Z2_Z], p, static_force)
-            # the joint force is tension-positive along +z: compression pushes the markers apart
-            return [horizontal_force(x, s[U_X], s[Z2_X], pitch, p),
-                    horizontal_force(y, s[U_Y], s[Z2_Y], -roll, p),
-                    -f_z,
-                    k_bend * roll - k_ewz * y, k_bend * pitch + k_ewz * x, k_tors * rotation[2]]
+            return list(joint_force(displacement, rotation, s, *force_parameters))
 
         self.connector = connector = mbs.AddObject(ObjectConnectorRigidBodySpringDamper(
             name=name, markerNumbers=[marker_bogie, marker_carbody],
             stiffness=np.diag([p.elastic_stiffness_h, p.elastic_stiffness_h, p.elastic_stiffness_z,
-                               k_bend, k_bend, k_tors]),  # informative; the user function decides
+                               p.bending_stiffness, p.bending_stiffness, p.torsional_stiffness]),  # informative only
             damping=np.zeros((6, 6)), offset=[0.0, 0.0, height, 0.0, 0.0, 0.0],
             springForceTorqueUserFunction=spring_force))
 
-        hs_rate, maxwell_rate = model.haupt_sedlan_rate, model.maxwell_rate
-        air_mass_acceleration = model.air_mass_acceleration
-        maxwell = p.has_horizontal_maxwell
-
         def first_order_rates(mbs_, t, item, q):
             seen["q"] = q
-            d = get_object(connector, displacement_local)
-            v = get_object(connector, velocity_local)
-            x, y, z = d[0], d[1], height - d[2]
-            if hs is None:
-                rates = [0.0, 0.0, 0.0]
-            else:
-                # the compression rate is -v[2]; only its magnitude enters
-                rates = [hs_rate(x, v[0], q[0], hs), hs_rate(y, v[1], q[1], hs), hs_rate(z, v[2], q[2], hs)]
-            if maxwell:
-                rates += [maxwell_rate(x, q[3], p), maxwell_rate(y, q[4], p)]
-            else:
-                rates += [0.0, 0.0]
-            if has_air_mass:
-                rates += [q[W_S_DOT], air_mass_acceleration(z, q[W_S], q[W_S_DOT], p)]
-            return rates
+            # as Python floats (scalar arithmetic on them is faster than on numpy's, and rounds the same)
+            rates = state_rates(get_object(connector, displacement_local).tolist(),
+                                get_object(connector, velocity_local).tolist(), q, *rate_parameters)
+            return list(rates[:count])
 
         mbs.AddObject(ObjectGenericODE1(name=f"{name}_stateEquations", nodeNumbers=[state_node],
                                         rhsUserFunction=first_order_rates))

@@ -1,7 +1,7 @@
-"""The air-spring force law and state rates of model.py, compiled by numba, for many springs at once.
+"""The air-spring force law and state rates, compiled by numba, for many springs at once.
 
-The same equations as model.py (the readable reference; tests compare the two) on a packed
-parameter vector, so that a vehicle's springs are evaluated in one compiled call per solver stage.
+law.py's functions (the one source, which model.py and the connector call too), compiled inline on a
+packed parameter vector, so that a vehicle's springs are evaluated in one compiled call per solver stage.
 Joint quantities as the connector sees them (connector.py): displacement, Tait-Bryan rotation and
 velocity of the carbody-side marker in the bogie-side marker frame. Internal states per spring:
 [z2_x, z2_y, z2_z, u_x, u_y, w_s, w_s'] (always seven here; unused ones have zero rates).
@@ -13,9 +13,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from railsim.airspring import law
 from railsim.airspring.parameters import AirSpringParameters
 
-STATES = 7
+STATES = law.STATES
 (K_EZ, K_VZ, MASS, ORIFICE, BETA, K_EW, K_VW, C_W, K_EWZ, K_H, C_H, ZETA, K_BEND, K_TORS,
  HAS_AIR_MASS, HAS_MAXWELL, HAS_HS, STATIC_FORCE, HEIGHT, SIZE) = range(20)
 
@@ -36,46 +37,16 @@ def pack(p: AirSpringParameters, height: float, static_force: float) -> np.ndarr
 
 
 @njit(cache=True)
-def _horizontal(v, w, u, w2, tilt):
-    force = v[K_EW] * w + v[K_EWZ] * tilt
-    if v[HAS_MAXWELL] > 0:
-        force += v[K_VW] * (w - u)
-    if v[HAS_HS] > 0:
-        force += v[K_H] * (w - w2)
-    return force
-
-
-@njit(cache=True)
 def joint_force(v, d, rotation, s, out):
-    """The 6-D joint force/torque (joint frame, tension-positive along z) as connector.spring_force."""
-    z = v[HEIGHT] - d[2]
-    w_s = s[5] if v[HAS_AIR_MASS] > 0 else 0.0
-    f_z = v[STATIC_FORCE] + v[K_EZ] * z + v[K_VZ] * (z - w_s)
-    if v[HAS_HS] > 0:
-        f_z += v[K_H] * (z - s[2])
-    roll, pitch = rotation[0], rotation[1]
-    out[0] = _horizontal(v, d[0], s[3], s[0], pitch)
-    out[1] = _horizontal(v, d[1], s[4], s[1], -roll)
-    out[2] = -f_z
-    out[3] = v[K_BEND] * roll - v[K_EWZ] * d[1]
-    out[4] = v[K_BEND] * pitch + v[K_EWZ] * d[0]
-    out[5] = v[K_TORS] * rotation[2]
+    """The 6-D joint force/torque (joint frame, tension-positive along z): law.joint_force, as the connector's."""
+    f = law.joint_force(d, rotation, s, v[HEIGHT], v[STATIC_FORCE], v[K_EZ], v[K_VZ], v[HAS_AIR_MASS] > 0, v[K_EW],
+                        v[K_EWZ], v[HAS_MAXWELL] > 0, v[K_VW], v[HAS_HS] > 0, v[K_H], v[K_BEND], v[K_TORS])
+    out[0], out[1], out[2], out[3], out[4], out[5] = f
 
 
 @njit(cache=True)
 def state_rates(v, d, velocity, s, out):
-    """Rates of the seven internal states, as connector.first_order_rates."""
-    x, y, z = d[0], d[1], v[HEIGHT] - d[2]
-    out[:] = 0.0
-    if v[HAS_HS] > 0:
-        gain = v[K_H] / v[C_H]
-        out[0] = gain * (x - s[0]) * (abs(velocity[0]) + v[ZETA])
-        out[1] = gain * (y - s[1]) * (abs(velocity[1]) + v[ZETA])
-        out[2] = gain * (z - s[2]) * (abs(velocity[2]) + v[ZETA])
-    if v[HAS_MAXWELL] > 0:
-        out[3] = v[K_VW] * (x - s[3]) / v[C_W]
-        out[4] = v[K_VW] * (y - s[4]) / v[C_W]
-    if v[HAS_AIR_MASS] > 0:
-        rate = s[6]
-        out[5] = rate
-        out[6] = (v[K_VZ] * (z - s[5]) - v[ORIFICE] * rate * abs(rate) ** (v[BETA] - 1.0)) / v[MASS]
+    """Rates of the seven internal states: law.state_rates, as the connector's."""
+    r = law.state_rates(d, velocity, s, v[HEIGHT], v[K_VZ], v[HAS_AIR_MASS] > 0, v[ORIFICE], v[BETA], v[MASS],
+                        v[HAS_MAXWELL] > 0, v[K_VW], v[C_W], v[HAS_HS] > 0, v[K_H], v[C_H], v[ZETA])
+    out[0], out[1], out[2], out[3], out[4], out[5], out[6] = r

@@ -1,7 +1,8 @@
 """Force law and internal-state rates of the air spring (paper eq. 2-5) as plain functions.
 
-Every function works on floats (inside Exudyn callbacks) and on numpy arrays alike.
-Must not import Exudyn or railsim.config.
+Every function works on floats (inside Exudyn callbacks) and on numpy arrays alike. The force law and the
+state rates are law.py's functions (the one source that connector.py and kernel.py evaluate too), called
+here with the parameters of an AirSpringParameters. Must not import Exudyn or railsim.config.
 
 Sign conventions
 ----------------
@@ -19,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from railsim.airspring import law
 from railsim.airspring.parameters import AirSpringParameters, HauptSedlan
 
 
@@ -37,7 +39,7 @@ def signed_power(velocity, exponent: float):
     float or ndarray
         (m/s)^beta, with the sign of v.
     """
-    return velocity * abs(velocity) ** (exponent - 1.0)
+    return law.signed_power(velocity, exponent)
 
 
 def vertical_force(z, w_s, z2, p: AirSpringParameters, static_force: float):
@@ -68,10 +70,9 @@ def vertical_force(z, w_s, z2, p: AirSpringParameters, static_force: float):
     .. [2] M. Berg, "A three-dimensional airspring model with friction and orifice damping", Vehicle
            System Dynamics 33 (Suppl.) (1999) 528-539.
     """
-    force = static_force + p.elastic_stiffness_z * z + p.volume_stiffness_z * (z - w_s)
-    if p.haupt_sedlan is not None:
-        force = force + p.haupt_sedlan.stiffness * (z - z2)
-    return force
+    hs = p.haupt_sedlan
+    return law.vertical_force(z, w_s, z2, static_force, p.elastic_stiffness_z, p.volume_stiffness_z, hs is not None,
+                              0.0 if hs is None else hs.stiffness)
 
 
 def air_mass_acceleration(z, w_s, w_s_dot, p: AirSpringParameters):
@@ -98,8 +99,8 @@ def air_mass_acceleration(z, w_s, w_s_dot, p: AirSpringParameters):
     .. [2] M. Berg, "A three-dimensional airspring model with friction and orifice damping", Vehicle
            System Dynamics 33 (Suppl.) (1999) 528-539.
     """
-    return (p.volume_stiffness_z * (z - w_s)
-            - p.orifice_damping * signed_power(w_s_dot, p.orifice_exponent)) / p.air_mass
+    return law.air_mass_acceleration(z, w_s, w_s_dot, p.volume_stiffness_z, p.orifice_damping, p.orifice_exponent,
+                                     p.air_mass)
 
 
 def haupt_sedlan_rate(x, x_dot, x2, hs: HauptSedlan):
@@ -129,7 +130,7 @@ def haupt_sedlan_rate(x, x_dot, x2, hs: HauptSedlan):
     .. [2] P. Haupt, K. Sedlan, "Viscoplasticity of elastomeric materials: experimental facts and
            constitutive modelling", Archive of Applied Mechanics 71 (2001) 89-109.
     """
-    return hs.stiffness * (x - x2) * (abs(x_dot) + hs.zeta) / hs.damping
+    return law.haupt_sedlan_rate(x, x_dot, x2, hs.stiffness, hs.damping, hs.zeta)
 
 
 def horizontal_force(w, u, w2, tilt, p: AirSpringParameters):
@@ -160,12 +161,9 @@ def horizontal_force(w, u, w2, tilt, p: AirSpringParameters):
     .. [2] M. Berg, "A three-dimensional airspring model with friction and orifice damping", Vehicle
            System Dynamics 33 (Suppl.) (1999) 528-539.
     """
-    force = p.elastic_stiffness_h * w + p.tilt_coupling_h * tilt
-    if p.has_horizontal_maxwell:
-        force = force + p.maxwell_stiffness_h * (w - u)
-    if p.haupt_sedlan is not None:
-        force = force + p.haupt_sedlan.stiffness * (w - w2)
-    return force
+    hs = p.haupt_sedlan
+    return law.horizontal_force(w, u, w2, tilt, p.elastic_stiffness_h, p.tilt_coupling_h, p.has_horizontal_maxwell,
+                                p.maxwell_stiffness_h, hs is not None, 0.0 if hs is None else hs.stiffness)
 
 
 def maxwell_rate(w, u, p: AirSpringParameters):
@@ -190,7 +188,7 @@ def maxwell_rate(w, u, p: AirSpringParameters):
     .. [1] "Effects of air reservoir volume and connecting pipes' length and diameter on the air spring
            behavior in rail-vehicles" (the seed paper, shared/seed/air_spring_paper.txt), eq. 4.
     """
-    return p.maxwell_stiffness_h * (w - u) / p.maxwell_damping_h
+    return law.maxwell_rate(w, u, p.maxwell_stiffness_h, p.maxwell_damping_h)
 
 
 def fastest_internal_rate(p: AirSpringParameters, velocity: float) -> float:

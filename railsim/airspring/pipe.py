@@ -13,6 +13,8 @@ import math
 import numpy as np
 from numba import njit
 
+from railsim.airspring import law
+
 # dynamic viscosity of dry air at 20 degC, Pa s; it hardly depends on pressure below some 10 bar
 # (tabulated values, e.g. CRC Handbook of Chemistry and Physics, "Viscosity of gases": 18.1 uPa s at 20 degC)
 AIR_VISCOSITY = 1.81e-5
@@ -148,7 +150,7 @@ def _sine_response(mass, k_ez, k_vz, amplitude, omega, r, pipe_area, diameter, l
         t = step * h
         if step >= settle_cycles * steps:
             z = amplitude * math.sin(omega * t)
-            force = k_ez * z + k_vz * (z - w)
+            force = law.vertical_force(z, w, 0.0, 0.0, k_ez, k_vz, False, 0.0)  # eq. 3, no Haupt-Sedlan
             sums[0] += force * math.cos(omega * t)
             sums[1] -= force * math.sin(omega * t)
             sums[2] += z * math.cos(omega * t)
