@@ -1,14 +1,24 @@
-"""Hertz, Kalker coefficients, creep laws: closed forms, limits and published results."""
+"""Hertz, Kalker coefficients, creep laws: closed forms, limits and published results; the creep-law registry."""
 
+import dataclasses
+import logging
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from railsim.wheelrail import creep, normal
+from railsim.config import InputError
+from railsim.config.schema import ContactInput
+from railsim.config.validation import validate
+from railsim.wheelrail import creep, kernel, laws, normal, profiles
+from railsim.wheelrail.elastic import contact_model
+from railsim.wheelrail.forces import ContactParameters, wheelset_forces
+from railsim.wheelrail.geometry import Layout, WheelsetOnTrack
 from railsim.wheelrail.kalker_table import KALKER_G, KALKER_NU, KALKER_TABLE
 
 E_STAR = normal.contact_modulus()
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_hertz_equal_spheres():
@@ -119,3 +129,90 @@ def test_polach_limits_and_contact_case():
     _, fy = creep.polach(0.0, -0.000625, 0.625, coefficients=creep.kalker_coefficients(8e-3, 4e-3, 0.28),
                          **CONTACT_CASE)
     assert fy == pytest.approx(-14.9e3, rel=0.10)
+
+
+# ---- the creep-law registry (railsim/wheelrail/laws.py)
+
+# (xi, eta, spin 1/m) on the ellipse a = 6 mm, b = 5 mm at 80 kN: small creepages, spin, the CONTACT case,
+# saturated creepages, and rest
+CREEP_POINTS = [(1e-4, -2e-4, 0.0), (-5e-4, 1e-3, 0.3), (0.0, -0.000625, 0.625), (0.02, -0.01, -0.5),
+                (0.0, 0.0, 0.0)]
+
+
+def test_registry_names_codes_and_sources():
+    assert laws.CREEP_LAWS == ("kalker_she", "fastsim", "polach", "linear")
+    codes = [law.code for law in laws.LAWS.values()]
+    assert len(set(codes)) == len(codes)
+    assert all(law.name == name and law.citation for name, law in laws.LAWS.items())
+    # the compiled contact's codes are the registry's
+    assert kernel.LAW_CODES == {name: law.code for name, law in laws.LAWS.items() if law.compiled}
+    with pytest.raises(ValueError, match="unknown creep law 'foo'; known: kalker_she, linear, fastsim, polach"):
+        _ = ContactParameters(creep_law="foo").law_code
+
+
+def test_schema_takes_the_registry_names():
+    for name in laws.CREEP_LAWS:
+        assert validate(ContactInput, {"creep_law": name}).creep_law == name
+    with pytest.raises(InputError, match="creep_law: input should be 'kalker_she', 'fastsim', 'polach' or "
+                                         "'linear', got 'foo'"):
+        validate(ContactInput, {"creep_law": "foo"})
+
+
+@pytest.mark.parametrize("name", [name for name, law in laws.LAWS.items() if law.compiled])
+def test_compiled_creep_laws_equal_their_readable_functions(name):
+    # kernel.creep_forces' branch of each compiled law against the registry's readable function
+    law = laws.LAWS[name]
+    c11, c22, c23, _ = creep.kalker_coefficients(6e-3, 5e-3, 0.28)
+    forces = []
+    for xi, eta, spin in CREEP_POINTS:
+        args = (xi, eta, spin, 6e-3, 5e-3, 80e3, 0.3, 82e9, c11, c22, c23)
+        compiled = kernel.creep_forces(law.code, *args)
+        assert compiled == pytest.approx(law.function(*args), rel=1e-12, abs=1e-9)
+        assert laws.creep_forces(law.code, *args) == law.function(*args)  # the slow path's dispatch
+        forces.append(compiled)
+    assert forces[-1] == (0.0, 0.0) and all(abs(fx) + abs(fy) > 1.0 for fx, fy in forces[:-1])
+
+
+def test_a_law_without_compiled_form_warns_and_runs_in_python(monkeypatch, caplog):
+    # all registered laws are compiled; Polach stands in for one that is not: choosing it warns once, and
+    # the contact law then runs in Python with the readable function (forces.wheelset_forces' slow path),
+    # giving the compiled path's numbers
+    layout = Layout(rail_inclination=0.0, datum_from_back=0.07, rail_top_half_spacing=0.75)
+    model = contact_model(WheelsetOnTrack(profiles.conical_wheel(0.05), profiles.circular_rail(0.3), layout))
+    height = -model.static_approach(50e3)  # of the centre at 50 kN per wheel (as vehicle/assembly.py places it)
+    poses = [((0.0, y, height), (30.0, 0.05, 0.01), (0.02, 30.0 / 0.46 + 0.1, 0.01)) for y in (-5e-4, 0.0, 5e-4)]
+    rotation = np.eye(3)
+    compiled = [wheelset_forces(model, ContactParameters(creep_law="polach"), p, rotation, v, w) for p, v, w in poses]
+    monkeypatch.setitem(laws.LAWS, "polach", dataclasses.replace(laws.LAWS["polach"], compiled=False))
+    monkeypatch.setattr(laws, "_warned", set())
+    with caplog.at_level(logging.WARNING, logger="railsim.wheelrail"):
+        params = ContactParameters(creep_law="polach")
+        ContactParameters(creep_law="polach")
+    assert [record.getMessage() for record in caplog.records if record.name == "railsim.wheelrail"] == [
+        "railsim: creep law 'polach' has no compiled form; the wheel-rail contact runs in Python (slow path)"]
+    assert not params.compiled
+    with pytest.raises(ValueError, match="creep law 'polach' has no compiled form"):  # for the compiled kernels
+        _ = params.law_code
+    for (p, v, w), (force, torque, wheels) in zip(poses, compiled):
+        slow_force, slow_torque, slow_wheels = wheelset_forces(model, params, p, rotation, v, w)
+        assert slow_force == pytest.approx(force, rel=1e-9, abs=1e-6)
+        assert slow_torque == pytest.approx(torque, rel=1e-9, abs=1e-6)
+        assert slow_wheels[0].pop("rail_forces") == pytest.approx(wheels[0]["rail_forces"], rel=1e-9, abs=1e-6)
+        for slow, fast in zip(slow_wheels, wheels):
+            assert slow == pytest.approx({k: fast[k] for k in slow}, rel=1e-9, abs=1e-9)
+    assert all(abs(wheels[0]["longitudinal_force"]) > 1e3 for _, _, wheels in compiled)  # creep forces at work
+
+
+def test_a_car_with_a_law_without_compiled_form_takes_the_readable_contact(monkeypatch):
+    # the vehicle's compiled kernel keeps the suspension, and the wheelsets get the readable contact element
+    from railsim.config import build, load_variants
+    from railsim.vehicle.assembly import build_vehicle
+    from railsim.wheelrail.element import WheelRailElement
+
+    monkeypatch.setitem(laws.LAWS, "polach", dataclasses.replace(laws.LAWS["polach"], compiled=False))
+    (variant,) = load_variants(ROOT / "examples" / "irico_dmu_tangent_fra5.yaml")
+    vehicle = variant.spec.scenario.vehicle
+    model = build_vehicle(build.vehicle_parameters(vehicle), build.contact_model(vehicle),
+                          build.contact_parameters(vehicle, "polach"), 120 / 3.6, None, True)
+    assert model.compiled is not None and model.compiled.contact is None
+    assert len(model.elements) == 4 and all(isinstance(e, WheelRailElement) for e in model.elements)

@@ -10,7 +10,7 @@ from typing import Annotated
 
 from pydantic import BeforeValidator, Field, model_validator
 
-from railsim.config.validation import Quantity, Strict
+from railsim.config.validation import Dimensionless, Length, SectionStiffness, Strict
 from railsim.units import UnitError, to_si
 from railsim.vehicle.flexible import FlexibleCarbody, bending_frequency, torsion_frequency
 
@@ -36,9 +36,8 @@ def _frequency(value):
         raise ValueError(str(error)) from None
 
 
-def Frequency(**constraints):
-    """A frequency in Hz; angular units are refused (see _ANGULAR)."""
-    return Annotated[float, BeforeValidator(_frequency), Field(**constraints)]
+# a frequency in Hz; angular units are refused (see _ANGULAR)
+ModeFrequency = Annotated[float, BeforeValidator(_frequency)]
 
 
 def _exactly_one(model, a: str, b: str):
@@ -49,9 +48,9 @@ def _exactly_one(model, a: str, b: str):
 class BendingModeInput(Strict):
     """First free-free bending mode: its frequency, or the EI of the equivalent uniform beam, and its damping."""
 
-    frequency: Frequency(ge=MIN_FREQUENCY, le=MAX_FREQUENCY) | None = None
-    bending_stiffness: Quantity("N*m**2", gt=0, le=MAX_SECTION_STIFFNESS) | None = None  # EI
-    damping_ratio: Quantity("", ge=0, lt=1)  # modal zeta: 0.02 or "2 %"
+    frequency: Annotated[ModeFrequency, Field(ge=MIN_FREQUENCY, le=MAX_FREQUENCY)] | None = None
+    bending_stiffness: Annotated[SectionStiffness, Field(gt=0, le=MAX_SECTION_STIFFNESS)] | None = None  # EI
+    damping_ratio: Annotated[Dimensionless, Field(ge=0, lt=1)]  # modal zeta: 0.02 or "2 %"
 
     @model_validator(mode="after")
     def _one_stiffness(self):
@@ -62,9 +61,9 @@ class BendingModeInput(Strict):
 class TorsionModeInput(Strict):
     """First free-free torsion mode: its frequency, or the GJ of the equivalent uniform bar, and its damping."""
 
-    frequency: Frequency(ge=MIN_FREQUENCY, le=MAX_FREQUENCY) | None = None
-    torsional_stiffness: Quantity("N*m**2", gt=0, le=MAX_SECTION_STIFFNESS) | None = None  # GJ
-    damping_ratio: Quantity("", ge=0, lt=1)
+    frequency: Annotated[ModeFrequency, Field(ge=MIN_FREQUENCY, le=MAX_FREQUENCY)] | None = None
+    torsional_stiffness: Annotated[SectionStiffness, Field(gt=0, le=MAX_SECTION_STIFFNESS)] | None = None  # GJ
+    damping_ratio: Annotated[Dimensionless, Field(ge=0, lt=1)]
 
     @model_validator(mode="after")
     def _one_stiffness(self):
@@ -76,7 +75,7 @@ class FlexibleCarbodyInput(Strict):
     """The carbody as a uniform free-free beam of ``length`` centred on its reference point, with up to three modes."""
 
     source: str = ""
-    length: Quantity("m", gt=1, le=60)  # body length over the end walls
+    length: Annotated[Length, Field(gt=1, le=60)]  # body length over the end walls
     vertical_bending: BendingModeInput | None = None
     lateral_bending: BendingModeInput | None = None
     torsion: TorsionModeInput | None = None
@@ -105,8 +104,11 @@ class FlexibleCarbodyInput(Strict):
         torsion = None
         if self.torsion is not None:
             t = self.torsion
-            f = t.frequency if t.frequency is not None else torsion_frequency(t.torsional_stiffness, rho_ip,
-                                                                             self.length)
+            if t.frequency is not None:
+                f = t.frequency
+            else:
+                assert t.torsional_stiffness is not None  # _one_stiffness: the frequency or GJ
+                f = torsion_frequency(t.torsional_stiffness, rho_ip, self.length)
             torsion = (f, t.damping_ratio)
         return FlexibleCarbody.from_frequencies(self.length, mass, roll_inertia,
                                                 vertical_bending=bending(self.vertical_bending),

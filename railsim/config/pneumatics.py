@@ -6,7 +6,7 @@ Must not import railsim.config.schema (schema.py imports this module) nor Exudyn
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
@@ -21,17 +21,18 @@ from railsim.airspring.circuit import (
     rate_for_time_constant,
 )
 from railsim.airspring.parameters import AirSpringParameters
-from railsim.config.validation import Quantity, Strict
+from railsim.config.validation import Length, Pressure, Stiffness, Strict, Temperature, Time, Volume, unit
 
 # ISO 6358 sonic conductances are usually quoted in dm^3/(s bar): 1 dm^3/(s bar) = 1e-8 m^3/(s Pa)
 CONDUCTANCE = "m**3/(s*Pa)"
 MAX_CONDUCTANCE = 1e-5  # 1000 dm^3/(s bar): beyond any valve of an air-suspension circuit
+Conductance = Annotated[float, unit(CONDUCTANCE)]
 
 
 class OrificeInput(Strict):
     """An ISO 6358 restriction: G = C rho_0 p_up sqrt(T_0/T) phi(p_down/p_up; b)."""
 
-    sonic_conductance: Quantity(CONDUCTANCE, gt=0, le=MAX_CONDUCTANCE)  # C
+    sonic_conductance: Annotated[Conductance, Field(gt=0, le=MAX_CONDUCTANCE)]  # C
     # b; 0.528 is the ideal isentropic nozzle, real valves 0.2-0.5 (ISO 6358 catalogue values): an assumption
     critical_pressure_ratio: float = Field(0.5, ge=0.0, lt=0.999)
 
@@ -47,11 +48,12 @@ class LevellingValveInput(Strict):
     quasi-static; docs/airspring.md), from which both ports' conductances follow.
     """
 
-    supply_gauge_pressure: Quantity("Pa", gt=0, le=2e6)  # the main-reservoir / feed-pipe pressure, gauge
-    dead_band: Quantity("m", ge=0, le=0.05)  # half width: |height error| below it leaves the valve shut
-    opening_travel: Quantity("m", gt=0, le=0.1)  # height error beyond the dead band at which the valve is fully open
-    filter_time_constant: Quantity("s", gt=0, le=60)  # first-order low-pass of the measured height error
-    time_constant: Quantity("s", gt=0, le=600) | None = None
+    supply_gauge_pressure: Annotated[Pressure, Field(gt=0, le=2e6)]  # the main-reservoir / feed-pipe pressure, gauge
+    dead_band: Annotated[Length, Field(ge=0, le=0.05)]  # half width: |height error| below it leaves the valve shut
+    # the height error beyond the dead band at which the valve is fully open
+    opening_travel: Annotated[Length, Field(gt=0, le=0.1)]
+    filter_time_constant: Annotated[Time, Field(gt=0, le=60)]  # first-order low-pass of the measured height error
+    time_constant: Annotated[Time, Field(gt=0, le=600)] | None = None
     critical_pressure_ratio: float | None = Field(None, ge=0.0, lt=0.999)  # b of the ports, with time_constant
     fill: OrificeInput | None = None
     exhaust: OrificeInput | None = None
@@ -77,6 +79,7 @@ class LevellingValveInput(Strict):
             b = 0.5 if self.critical_pressure_ratio is None else self.critical_pressure_ratio
             return levelling_valve_for_time_constant(self.time_constant, spring, load, supply, self.dead_band,
                                                      self.opening_travel, self.filter_time_constant, b)
+        assert self.fill is not None and self.exhaust is not None  # _one_way: both ports without a time constant
         return LevellingValve(self.fill.orifice(), self.exhaust.orifice(), supply, self.dead_band,
                               self.opening_travel, self.filter_time_constant)
 
@@ -84,8 +87,9 @@ class LevellingValveInput(Strict):
 class DifferentialValveInput(Strict):
     """Differential-pressure valve between the left and right air springs of each bogie."""
 
-    set_pressure: Quantity("Pa", gt=0, le=1e6)  # |p_left - p_right| at which it starts to open
-    opening_band: Quantity("Pa", gt=0, le=1e6) = 1e4  # opening from shut to full (C1 step); 0.1 bar: assumption
+    set_pressure: Annotated[Pressure, Field(gt=0, le=1e6)]  # |p_left - p_right| at which it starts to open
+    # opening from shut to full (C1 step); 0.1 bar: assumption
+    opening_band: Annotated[Pressure, Field(gt=0, le=1e6)] = 1e4
     orifice: OrificeInput  # at full opening
 
 
@@ -96,7 +100,7 @@ class ReservoirInput(Strict):
     whose fast exchange with the bag is the air mass in the pipe; this is a further volume behind a throttle.
     """
 
-    volume: Quantity("m**3", gt=0, le=10)  # each reservoir
+    volume: Annotated[Volume, Field(gt=0, le=10)]  # each reservoir
     # one reservoir per spring, per bogie (its left and right springs), or per car side (all springs of a side)
     shared_by: Literal["spring", "bogie", "side"] = "spring"
     connection: OrificeInput  # between a spring and its reservoir
@@ -105,8 +109,8 @@ class ReservoirInput(Strict):
 class ContactInput(Strict):
     """A friction-free linear contact F = stiffness * max(z - contact_compression, 0), z the compression."""
 
-    stiffness: Quantity("N/m", gt=0, le=1e10)
-    contact_compression: Quantity("m", ge=0, le=0.3)  # compression from the levelled height at first contact
+    stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)]
+    contact_compression: Annotated[Length, Field(ge=0, le=0.3)]  # compression from the levelled height at first contact
 
 
 class FailureInput(Strict):
@@ -114,7 +118,7 @@ class FailureInput(Strict):
 
     bogie: int = Field(ge=1, le=16, strict=True)  # 1 = front
     side: Literal["left", "right"]  # left = +y
-    time: Quantity("s", ge=0, le=1e5) = 0.0
+    time: Annotated[Time, Field(ge=0, le=1e5)] = 0.0
 
 
 class CircuitInput(Strict):
@@ -123,14 +127,14 @@ class CircuitInput(Strict):
     source: str = ""
     # the air volume of each spring at the levelled height: bag plus its own (surge) reservoir, V_b0 + V_r0;
     # omitted: taken from a physical air-spring set
-    spring_volume: Quantity("m**3", gt=0, le=10) | None = None
-    air_temperature: Quantity("K", ge=200, le=400) = 293.15  # the circuit is isothermal at this temperature
+    spring_volume: Annotated[Volume, Field(gt=0, le=10)] | None = None
+    air_temperature: Annotated[Temperature, Field(ge=200, le=400)] = 293.15  # the circuit is isothermal at it
     levelling_valve: LevellingValveInput | None = None  # one per spring
     differential_valve: DifferentialValveInput | None = None  # one per bogie
     reservoir: ReservoirInput | None = None
     emergency_spring: ContactInput | None = None  # carries a deflated spring
     bump_stop: ContactInput | None = None  # vertical bump stop, always active
-    deflation_time_constant: Quantity("s", gt=0, le=10) = 0.1  # decay of a burst bag's gauge pressure
+    deflation_time_constant: Annotated[Time, Field(gt=0, le=10)] = 0.1  # decay of a burst bag's gauge pressure
     failures: list[FailureInput] = Field(default_factory=list, max_length=64)
 
     @model_validator(mode="after")
@@ -150,12 +154,14 @@ class CircuitInput(Strict):
         AirSpringParameters.at_static_load first for the car's load, so that a levelling valve given by its
         time constant has it at that load. Raises ValueError for data the air spring lacks.
         """
-        positions = [(bogie, side) for bogie in range(1, bogies + 1) for side in ("left", "right")]
+        positions: list[tuple[int, str]] = [(bogie, side) for bogie in range(1, bogies + 1)
+                                            for side in ("left", "right")]
         for failure in self.failures:
             if failure.bogie > bogies:
                 raise ValueError(f"circuit.failures: bogie {failure.bogie}, but the car has {bogies} bogies")
-        failure_times = {(f.bogie, f.side): f.time for f in self.failures}
-        reservoirs, volumes = [], []
+        failure_times: dict[tuple[int, str], float] = {(f.bogie, f.side): f.time for f in self.failures}
+        reservoirs: list[int | None] = []
+        volumes: list[object] = []  # the reservoirs' keys: a spring's (bogie, side), a bogie or a side
         for bogie, side in positions:
             if self.reservoir is None:
                 reservoirs.append(None)
@@ -165,6 +171,7 @@ class CircuitInput(Strict):
                 volumes.append(key)
             reservoirs.append(volumes.index(key))
         template = SpringCircuit.from_air_spring(air_spring, volume=self.spring_volume)
+        assert air_spring.pressure_law is not None  # from_air_spring refuses a spring without one
         load = air_spring.pressure_law.reference_load
         valve = None if self.levelling_valve is None else self.levelling_valve.valve(template, load)
         emergency = (None if self.emergency_spring is None
@@ -178,7 +185,7 @@ class CircuitInput(Strict):
                 failure_time=failure_times.get(place, float("inf")),
                 deflation_time_constant=self.deflation_time_constant, emergency=emergency, bump_stop=bump)
             for place, reservoir in zip(positions, reservoirs))
-        differential = ()
+        differential: tuple[DifferentialValve, ...] = ()
         if self.differential_valve is not None:
             d = self.differential_valve
             differential = tuple(DifferentialValve(2 * b, 2 * b + 1, d.set_pressure, d.opening_band,

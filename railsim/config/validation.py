@@ -1,6 +1,6 @@
 """Schema validation of loaded YAML trees with pydantic, errors as one line each.
 
-Quantity field types (`Quantity("m**3", gt=0)`) and `validate(model, tree)`.
+Quantity field types (`Annotated[Volume, Field(gt=0)]`) and `validate(model, tree)`.
 Must not import the physics rooms.
 """
 
@@ -26,9 +26,42 @@ def _quantity_parser(si_unit: str):
     return parse
 
 
+def unit(si_unit: str) -> BeforeValidator:
+    """The parser of a float field in ``si_unit``: a bare SI number or a string with units ("40 L")."""
+    return BeforeValidator(_quantity_parser(si_unit))
+
+
+# Quantity field types: a float in SI, read from a bare number or a string with units. Bounds go beside
+# them, ``reservoir_volume: Annotated[Volume, Field(ge=0, le=10)]``, which is Annotated[float, unit("m**3"),
+# Field(ge=0, le=10)] (nested Annotated flattens): the parser runs first, then the bounds, in SI.
+Length = Annotated[float, unit("m")]
+Area = Annotated[float, unit("m**2")]
+Volume = Annotated[float, unit("m**3")]
+Mass = Annotated[float, unit("kg")]
+MassPerLength = Annotated[float, unit("kg/m")]
+Density = Annotated[float, unit("kg/m**3")]
+MomentOfInertia = Annotated[float, unit("kg*m**2")]
+Pressure = Annotated[float, unit("Pa")]
+Force = Annotated[float, unit("N")]
+ForcePerRadian = Annotated[float, unit("N/rad")]
+Stiffness = Annotated[float, unit("N/m")]
+Damping = Annotated[float, unit("N*s/m")]
+RotationalStiffness = Annotated[float, unit("N*m/rad")]
+SectionStiffness = Annotated[float, unit("N*m**2")]  # EI, GJ
+Velocity = Annotated[float, unit("m/s")]
+Frequency = Annotated[float, unit("Hz")]
+Time = Annotated[float, unit("s")]
+Temperature = Annotated[float, unit("K")]
+Dimensionless = Annotated[float, unit("")]  # 0.02 or "2 %"
+
+
 def Quantity(si_unit: str, **constraints):
-    """A float field read from a bare SI number or a string with units, e.g. ``Quantity("m**3", gt=0)``."""
-    return Annotated[float, BeforeValidator(_quantity_parser(si_unit)), Field(**constraints)]
+    """The type ``Annotated[float, unit(si_unit), Field(**constraints)]``, e.g. ``Quantity("m**3", gt=0)``.
+
+    For code that builds field types at run time (pydantic.create_model, TypeAdapter); a class's field
+    annotations use the aliases above (Volume, ...), which type checkers read as float.
+    """
+    return Annotated[float, unit(si_unit), Field(**constraints)]
 
 
 class Strict(pydantic.BaseModel):
@@ -124,4 +157,7 @@ def _clean(location) -> tuple:
     return tuple(part for part in location if not str(part).startswith("function-"))
 
 
-__all__ = ["Quantity", "Strict", "check_field", "check_options", "validate"]
+__all__ = ["Area", "Damping", "Density", "Dimensionless", "Force", "ForcePerRadian", "Frequency", "Length", "Mass",
+           "MassPerLength", "MomentOfInertia", "Pressure", "Quantity", "RotationalStiffness", "SectionStiffness",
+           "Stiffness", "Strict", "Temperature", "Time", "Velocity", "check_field", "check_options", "unit",
+           "validate"]

@@ -4,16 +4,25 @@ Plain numpy in profiles/geometry/normal/creep/forces; Exudyn only in element.py.
 Must not import railsim.config, airspring, track or comfort.
 """
 
-from railsim.wheelrail.conicity import equivalent_conicity_from_delta_r
-from railsim.wheelrail.creep import fastsim, kalker_coefficients, linear_forces, polach, shen_hedrick_elkins
-from railsim.wheelrail.geometry import ContactTable, Layout, WheelsetOnTrack, contact_table, equivalent_conicity
-from railsim.wheelrail.normal import contact_modulus, hertz, hertz_stiffness
-from railsim.wheelrail.profiles import Profile, ProfileError, builtin, circular_rail, conical_wheel, load
+import importlib
 
-__all__ = [
-    "Profile", "ProfileError", "builtin", "circular_rail", "conical_wheel", "load",
-    "ContactTable", "Layout", "WheelsetOnTrack", "contact_table", "equivalent_conicity",
-    "equivalent_conicity_from_delta_r",
-    "contact_modulus", "hertz", "hertz_stiffness",
-    "fastsim", "kalker_coefficients", "linear_forces", "polach", "shen_hedrick_elkins",
-]
+# name -> submodule; loaded when first used, so that the schema (which reads the creep-law registry) does not
+# load the profiles' scipy and the contact geometry
+_WHERE = {
+    "equivalent_conicity_from_delta_r": "conicity",
+    "fastsim": "creep", "kalker_coefficients": "creep", "linear_forces": "creep", "polach": "creep",
+    "shen_hedrick_elkins": "creep",
+    "ContactTable": "geometry", "Layout": "geometry", "WheelsetOnTrack": "geometry", "contact_table": "geometry",
+    "equivalent_conicity": "geometry",
+    "CREEP_LAWS": "laws", "LAWS": "laws", "CreepLaw": "laws",
+    "contact_modulus": "normal", "hertz": "normal", "hertz_stiffness": "normal",
+    "Profile": "profiles", "ProfileError": "profiles", "builtin": "profiles", "circular_rail": "profiles",
+    "conical_wheel": "profiles", "load": "profiles",
+}
+__all__ = list(_WHERE)
+
+
+def __getattr__(name):
+    if name in _WHERE:
+        return getattr(importlib.import_module(f"railsim.wheelrail.{_WHERE[name]}"), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -288,6 +288,6 @@ def polach(xi, eta, phi, a, b, normal_force, friction, shear_modulus, coefficien
     return fx, fy
 
 
-CREEP_LAWS = ("kalker_she", "fastsim", "polach", "linear")
-__all__ = ["kalker_coefficients", "linear_forces", "shen_hedrick_elkins", "fastsim", "polach", "CREEP_LAWS",
+# the laws by name, with one signature, their sources and compiled forms: laws.py (LAWS)
+__all__ = ["kalker_coefficients", "linear_forces", "shen_hedrick_elkins", "saturate", "fastsim", "polach",
            "KALKER_TABLE_SOURCE"]

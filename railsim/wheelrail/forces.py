@@ -3,8 +3,9 @@
 Plain numpy, no Exudyn (the glue is element.py). Must not import railsim.config.
 
 The law itself is written once, in kernel.one_wheelset (strip contact of elastic.ContactModel,
-Hertz, Hunt-Crossley normal damping, creep by the laws of creep.py); this module calls it for one
+Hertz, Hunt-Crossley normal damping, creep by the laws of laws.LAWS); this module calls it for one
 wheelset with Python values and returns Python values, for the Exudyn Python callbacks and tests.
+A creep law without a compiled form runs it in Python (the slow path, :func:`_python_one_wheelset`).
 * Normal force: each wheel's profile overlaps its rail strip by strip; two regions (tread,
   flange) are two contacts. Rails may be displaced laterally and vertically (irregularities and
   track masses) and move (their rates enter the penetration rate and the creepages).
@@ -15,11 +16,13 @@ wheelset with Python values and returns Python values, for the Exudyn Python cal
 
 from __future__ import annotations
 
+import functools
+import types
 from dataclasses import dataclass
 
 import numpy as np
 
-from railsim.wheelrail import kernel
+from railsim.wheelrail import kernel, laws
 from railsim.wheelrail.elastic import ContactModel
 
 
@@ -32,7 +35,9 @@ class ContactParameters:
     friction : float
         mu (default 0.3).
     creep_law : str
-        A key of ``kernel.LAW_CODES`` ("kalker_she", "fastsim", "polach", "linear").
+        A name of the creep-law registry, ``laws.LAWS`` ("kalker_she", "fastsim", "polach", "linear"). One
+        without a compiled form runs on the readable contact path only (:func:`wheelset_forces`, in Python),
+        with a warning when the parameters are made.
     hunt_crossley : float
         alpha, s/m: normal damping N_el (1 + 1.5 alpha d(delta)/dt) (default 0.3: an assumption).
     minimum_speed : float
@@ -44,23 +49,53 @@ class ContactParameters:
            vibroimpact", Journal of Applied Mechanics 42(2) (1975) 440-445.
     """
     friction: float = 0.3
-    creep_law: str = "kalker_she"  # a key of kernel.LAW_CODES
+    creep_law: str = "kalker_she"  # a name of laws.LAWS
     hunt_crossley: float = 0.3  # s/m: normal damping N_el (1 + 1.5 alpha d(delta)/dt) (Hunt & Crossley 1975); assumed
     minimum_speed: float = 0.5  # m/s: creepages are referred to max(|V|, this)
 
+    def __post_init__(self):
+        laws.warn_if_slow(self.creep_law)
+
     @property
     def law_code(self) -> int:
-        """The compiled law's code of ``creep_law``.
+        """The compiled law's code of ``creep_law`` (kernel.LAW_CODES), for the compiled kernels.
+
+        Raises
+        ------
+        ValueError
+            For an unknown creep law, or one without a compiled form (which only :func:`wheelset_forces`
+            runs, in Python).
+        """
+        law = laws.law(self.creep_law)
+        if not law.compiled:
+            raise ValueError(f"creep law {self.creep_law!r} has no compiled form: the compiled contact cannot run "
+                             "it (the readable one can, wheelrail.forces.wheelset_forces)")
+        return law.code
+
+    @property
+    def compiled(self) -> bool:
+        """True if ``creep_law`` has a compiled form (kernel.creep_forces); False: the slow path, in Python.
 
         Raises
         ------
         ValueError
             For an unknown creep law.
         """
-        try:
-            return kernel.LAW_CODES[self.creep_law]
-        except KeyError:
-            raise ValueError(f"unknown creep law {self.creep_law!r}; known: {', '.join(kernel.LAW_CODES)}") from None
+        return laws.law(self.creep_law).compiled
+
+
+@functools.cache
+def _python_one_wheelset():
+    """kernel.one_wheelset run as Python, its creep law the readable laws.creep_forces: the slow path.
+
+    The same code (the compiled function's own Python source and globals), so that a law without a
+    compiled form gets the one contact law; only the creep law is looked up in the registry.
+    """
+    compiled = kernel.one_wheelset
+    function = getattr(compiled, "py_func", compiled)
+    namespace = dict(function.__globals__, creep_forces=laws.creep_forces)
+    return types.FunctionType(function.__code__, namespace, function.__name__, function.__defaults__,
+                              function.__closure__)
 
 
 def wheelset_forces(model: ContactModel, params: ContactParameters, position, rotation, velocity, angular_velocity,
@@ -97,11 +132,13 @@ def wheelset_forces(model: ContactModel, params: ContactParameters, position, ro
     force, torque = np.zeros(3), np.zeros(3)
     rail_forces = np.zeros(4)
     details = np.zeros((2, len(kernel.DETAILS)))
-    kernel.one_wheelset(model.packed, model.shear_modulus, params.friction, params.law_code, params.hunt_crossley,
-                        params.minimum_speed, np.asarray(position, dtype=float), np.asarray(rotation, dtype=float),
-                        np.asarray(velocity, dtype=float), np.asarray(angular_velocity, dtype=float),
-                        np.asarray(rails, dtype=float), np.asarray(rail_rates, dtype=float), force, torque,
-                        rail_forces, details)
+    law = laws.law(params.creep_law)
+    one_wheelset = kernel.one_wheelset if law.compiled else _python_one_wheelset()
+    one_wheelset(model.packed, model.shear_modulus, params.friction, law.code, params.hunt_crossley,
+                 params.minimum_speed, np.asarray(position, dtype=float), np.asarray(rotation, dtype=float),
+                 np.asarray(velocity, dtype=float), np.asarray(angular_velocity, dtype=float),
+                 np.asarray(rails, dtype=float), np.asarray(rail_rates, dtype=float), force, torque,
+                 rail_forces, details)
     wheels = [dict(zip(kernel.DETAILS, row.tolist())) for row in details]
     wheels[0]["rail_forces"] = rail_forces.tolist()
     return force.tolist(), torque.tolist(), wheels
