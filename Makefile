@@ -19,7 +19,7 @@ demo: $(STAMP)
 
 demo-rig: $(STAMP)
 	$(BIN)/railsim rig examples/airspring_paper.yaml -o results/airspring_paper -j $(JOBS)
-	@echo "Rig results: results/airspring_paper/ (rig.csv, rig.png, hysteresis.png, rig_summary.json)"
+	@echo "Rig results: results/airspring_paper/ (rig.csv, rig.png, hysteresis.png, summary.json)"
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -n $(JOBS) -W error::DeprecationWarning

@@ -479,7 +479,7 @@ class Study:
     def run(self, output_dir=None, jobs: int = 1, scheduler: str | None = None, progress: bool = True) -> StudyResult:
         """Run every case (``jobs`` local processes, or a Dask cluster at ``scheduler``).
 
-        Writes one results folder per case plus comparison.csv/html and study.json into ``output_dir``
+        Writes one results folder per case plus comparison.csv/html and summary.json into ``output_dir``
         (a temporary folder, removed with the StudyResult, when None). Finished cases with unchanged
         inputs are not run again. A failing case is a row with its error, not an exception.
         """
@@ -510,8 +510,8 @@ class StudyResult:
 
     @property
     def summary(self) -> dict:
-        """study.json: completeness and the status of each case."""
-        return json.loads((self.folder / "study.json").read_text(encoding="utf-8"))
+        """The study's summary.json: completeness and the status of each case."""
+        return json.loads((self.folder / "summary.json").read_text(encoding="utf-8"))
 
     @property
     def complete(self) -> bool:

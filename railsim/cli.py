@@ -106,14 +106,14 @@ def _parser() -> argparse.ArgumentParser:
     comfort.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
     comfort.add_argument("--wb", choices=("iso", "env"), default="iso",
                          help="vertical weighting: iso = Wb of ISO 2631-4 (default), env = the ENV 12299 form")
-    comfort.add_argument("-o", "--output", type=Path, help="also write comfort.json and plots to this folder")
+    comfort.add_argument("-o", "--output", type=Path, help="also write summary.json, plots and the report here")
 
     modes = commands.add_parser("modes",
                                 help="linearised eigenmodes of a vehicle at a speed: frequencies, damping, shapes")
     modes.add_argument("file", type=Path, help="vehicle or scenario YAML")
     modes.add_argument("--speed", help="running speed, e.g. '120 km/h' (default: the scenario's)")
     modes.add_argument("--json", action="store_true", help="print one JSON object instead of the table")
-    modes.add_argument("-o", "--output", type=Path, help="also write modes.json, modes.csv and mode-shape plots here")
+    modes.add_argument("-o", "--output", type=Path, help="also write summary.json, modes.csv and mode-shape plots here")
     _add_linearisation_options(modes)
     _add_overrides(modes, "vehicle.secondary.lateral_damper='20 kN*s/m'")
 
@@ -124,7 +124,7 @@ def _parser() -> argparse.ArgumentParser:
                            help="speed range, e.g. 20..100 m/s or '100..400 km/h'")
     stability.add_argument("--points", type=int, default=17, help="speeds in the range (default 17)")
     stability.add_argument("--json", action="store_true", help="print one JSON object instead of the summary")
-    stability.add_argument("-o", "--output", type=Path, help="also write stability.json and the plots here")
+    stability.add_argument("-o", "--output", type=Path, help="also write summary.json and the plots here")
     stability.add_argument("--nonlinear", action="store_true",
                            help="also find the nonlinear critical speed: a time simulation with a decreasing speed "
                                 "ramp from the top of the range after a lateral disturbance")
@@ -217,11 +217,11 @@ def _rig(arguments) -> int:
                     f"{test['periodicity_error']:.1%} over the measured cycles); raise rig.settle_cycles")
     for test in summary["failed_tests"]:
         log.error(f"{test['variant']} at {test['frequency_hz']:g} Hz failed: {test['error']}")
-    _say(f"results in {arguments.output}/ (rig_report.html, rig.csv, rig.png, rig_summary.json) "
+    _say(f"results in {arguments.output}/ (rig_report.html, rig.csv, rig.png, summary.json) "
           f"after {summary['wall_time_s']:.1f} s")
     if not summary["complete"]:
         log.error(f"{len(summary['failed_tests'])} test(s) failed; results are incomplete "
-                  "(rig_summary.json: complete = false)")
+                  "(summary.json: complete = false)")
         return 1
     return 0
 
@@ -243,7 +243,7 @@ def _fit(arguments) -> int:
         _say(f"r.m.s. error: {summary['rms_force_error_n']:.4g} N over {summary['points']} samples")
     for name in summary["at_bounds"]:
         log.warning(f"{name} ended at a bound; widen fit.free.{name}.min/max")
-    _say(f"results in {arguments.output}/ (fit_report.html, fit_summary.json, fitted_air_spring.yaml, fit.png, "
+    _say(f"results in {arguments.output}/ (fit_report.html, summary.json, fitted_air_spring.yaml, fit.png, "
          f"fit.csv) after {summary['wall_time_s']:.1f} s")
     if not summary["converged"]:
         log.error(f"not converged: {summary['message']}")
@@ -319,7 +319,7 @@ def _compare(arguments) -> int:
             f"(Y/Q)2m {row['y_over_q_2m_p99_85']:.3f}"
             + ("" if row.get("safety_passed") is not False else "  EN 14363 LIMIT EXCEEDED"))
         _say(f"{row['case']:<40} {row['status']:<14} {values}{row['error']}")
-    _say(f"results in {arguments.output}/ (comparison.csv, comparison.html, study.json, one folder per case)")
+    _say(f"results in {arguments.output}/ (comparison.csv, comparison.html, summary.json, one folder per case)")
     lost = [row["case"] for row in rows if row["status"] == "lost"]
     if lost:
         log.error(f"{len(lost)} case(s) lost with the Dask workers, not run: {', '.join(lost)}; "
@@ -340,7 +340,7 @@ def _track(arguments) -> int:
         for name, values in quality.items():
             _say(f"  {name:<12} {values['mean_mm']:>46.2f} {values['max_mm']:>6.2f}")
     _say(f"results in {arguments.output}/ (track_report.html, irregularities.csv, track.png, psd.png, "
-         "track_summary.json)")
+         "summary.json)")
     return 0
 
 
@@ -360,8 +360,8 @@ def _contact(arguments) -> int:
     if summary["two_point_contact_at_y_m"]:
         shifts = ", ".join(f"{y * 1e3:.2f}" for y in summary["two_point_contact_at_y_m"])
         _say(f"two-point contact at y = {shifts} mm")
-    _say(f"results in {arguments.output}/ (contact_report.html, contact_table.csv, conicity.csv, profiles.png, "
-          "delta_r_and_contact_angles.png, conicity.png)")
+    _say(f"results in {arguments.output}/ (contact_report.html, summary.json, contact_table.csv, conicity.csv, "
+          "profiles.png, delta_r_and_contact_angles.png, conicity.png)")
     return 0
 
 
@@ -370,6 +370,7 @@ def _comfort(arguments) -> int:
 
     from railsim import results
     from railsim.jobs.comfort import evaluate, format_table, read_input
+    from railsim.outputs import SUMMARY_NAME
 
     wb = {"iso": "Wb", "env": "Wb_env"}[arguments.wb]
     evaluated = [(record, *evaluate(record, wb)) for record in read_input(arguments.input)]
@@ -384,7 +385,7 @@ def _comfort(arguments) -> int:
             plot_block_rms(weighted, arguments.output / f"weighted_rms{suffix}.png")
             plot_continuous_comfort(continuous, arguments.output / f"continuous_comfort{suffix}.png")
             plot_psd(record, arguments.output / f"psd{suffix}.png", wb)
-        results.write_json(arguments.output / "comfort.json", summaries[0] if len(summaries) == 1 else summaries)
+        results.write_json(arguments.output / SUMMARY_NAME, summaries[0] if len(summaries) == 1 else summaries)
         write_comfort_report(summaries, suffixes, arguments.input, arguments.output)
     if arguments.json:
         print(json.dumps(summaries[0] if len(summaries) == 1 else summaries, indent=2))
@@ -406,7 +407,7 @@ def _modes(arguments) -> int:
     else:
         _say(format_modes(summary))
         if arguments.output is not None:
-            _say(f"results in {arguments.output}/ (modes_report.html, modes.json, modes.csv, mode_NN_<name>.png)")
+            _say(f"results in {arguments.output}/ (modes_report.html, summary.json, modes.csv, mode_NN_<name>.png)")
     return 0
 
 
@@ -454,7 +455,7 @@ def _stability(arguments) -> int:
             _say(f"  a small oscillation (over {record['threshold_m'] * 1e3:.1f} mm) persists down to "
                   f"{record['small_oscillation_until_mps']:.2f} m/s")
     if arguments.output is not None:
-        _say(f"results in {arguments.output}/ (stability_report.html, stability.json, root_locus.png, "
+        _say(f"results in {arguments.output}/ (stability_report.html, summary.json, root_locus.png, "
              "root_locus_plane.png"
               + (", speed_ramp.png)" if arguments.nonlinear else ")"))
     return 0
@@ -596,7 +597,11 @@ def main(argv=None) -> int:
         if folder is not None:
             from railsim.outputs import output_folder
 
-            state = stack.enter_context(output_folder(folder, command))
+            try:  # a folder holding another command's summary.json is refused before anything runs
+                state = stack.enter_context(output_folder(folder, command))
+            except InputError as error:
+                print(f"railsim {command}: {error}", file=sys.stderr)
+                return 2
         try:
             return _dispatch(handlers[command], arguments, command, interrupt, InputError)
         finally:

@@ -48,7 +48,7 @@ def test_table_and_plots(floor_csv, tmp_path, capsys):
     assert main(["comfort", str(floor_csv), "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "N_MV" in text and "shorter than the 5 min zone" in text
-    for name in ("comfort.json", "weighted_rms.png", "continuous_comfort.png", "psd.png"):
+    for name in ("summary.json", "weighted_rms.png", "continuous_comfort.png", "psd.png"):
         assert (out / name).stat().st_size > 0
 
 

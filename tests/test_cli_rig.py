@@ -40,7 +40,7 @@ def test_rig_command_writes_csv_plots_and_summary(write, tmp_path, capsys):
     assert {(float(r[4]), r[5]) for r in rows[1:]} == {(0.01, "vertical")}
     for name in ("rig.png", "hysteresis.png", "hysteresis.csv", "spec.resolved.yaml"):
         assert (out / name).stat().st_size > 0
-    summary = json.loads((out / "rig_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["preload_n"] == {"full": 109.8e3, "pneumatic": 109.8e3}
     # the Haupt & Sedlan element adds stiffness k_h at low frequency (and 1-2 degrees of loss)
     full, pneumatic = (float(r[2]) for r in rows[1:4:2])
@@ -85,7 +85,7 @@ def test_failed_test_is_reported_and_results_kept(write, tmp_path, capsys, monke
     assert main(["rig", str(spec), "-o", str(out), "-j", "1", "--no-progress"]) == 1
     err = capsys.readouterr().err
     assert "pneumatic at 6 Hz failed" in err and "incomplete" in err
-    summary = json.loads((out / "rig_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is False and summary["failed_tests"][0]["frequency_hz"] == 6.0
     with open(out / "rig.csv", newline="") as stream:
         assert len(list(csv.reader(stream))) == 1 + 3  # the three tests that ran are kept
@@ -192,7 +192,7 @@ def test_rig_whose_every_test_fails_reports_incomplete(write, tmp_path, capsys, 
     assert main(["rig", str(spec), "-o", str(out), "--no-progress"]) == 1
     err = capsys.readouterr().err
     assert "Traceback" not in err and "6 test(s) failed" in err  # 2 variants x 2 frequencies + 2 loops
-    summary = json.loads((out / "rig_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is False and len(summary["failed_tests"]) == 6 and summary["variants"] == {}
     with open(out / "rig.csv", newline="") as stream:
         assert len(list(csv.reader(stream))) == 1  # the header only
@@ -212,5 +212,5 @@ def test_rig_preload_against_a_stated_pressure(write, tmp_path, capsys):
     # without a preload the rig loads the spring with what its pressure carries
     spec.write_text(spec.read_text().replace("preload: 109.8 kN, ", ""))
     assert main(["rig", str(spec), "-o", str(tmp_path / "out"), "--no-progress"]) == 0
-    summary = json.loads((tmp_path / "out" / "rig_summary.json").read_text())
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["preload_n"]["base"] == pytest.approx(2.79275e5 * 0.291, rel=1e-9)

@@ -8,7 +8,7 @@ import pytest
 
 from railsim.cli import main
 from railsim.config import load_variants
-from railsim.config.tracks import build_irregularities
+from railsim.config.build import build_irregularities
 from tests.conftest import ROOT
 
 
@@ -22,7 +22,7 @@ def test_track_command_outputs(tmp_path, capsys):
     assert header[:5] == ["s_m", "vertical_left_m", "vertical_right_m", "lateral_left_m", "lateral_right_m"]
     s = np.array([row[0] for row in rows])
     assert np.allclose(np.diff(s), 0.25) and s[-1] == pytest.approx(1640.0)
-    summary = json.loads((out / "track_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["seed"] == 20261213 and set(summary["en13848_d1_standard_deviation"]) == {
         "vertical", "alignment", "cross_level", "gauge"}
     for name in ("track.png", "psd.png", "track.resolved.yaml"):

@@ -91,3 +91,47 @@ def test_scale_words():
     assert indices.scale_word(1.5, indices.N_SCALE) == "comfortable"
     assert indices.scale_word(0.25, indices.CC_SCALE) == "comfortable"
     assert indices.scale_word(float("nan"), indices.N_SCALE) == "n/a"
+
+
+def _floor_and_seat(duration=40.0):
+    rng = np.random.default_rng(19)
+    return [rng.normal(0.0, 0.1, int(duration * RATE)) for _ in range(6)]  # ax, ay, az, seat y, seat z, back x
+
+
+def test_evaluate_point_is_the_separate_functions():
+    # one evaluation (run summary and railsim comfort): the same numbers as each index's own function
+    ax, ay, az, seat_y, seat_z, back_x = _floor_and_seat()
+    point = indices.evaluate_point(ax, ay, az, RATE, wb="Wb_env", seat_y=seat_y, seat_z=seat_z, back_x=back_x,
+                                   k=(1.4, 1.4, 1.0))
+    weighted = indices.weight_channels(ax, ay, az, RATE, "Wb_env", seat_y, seat_z, back_x)
+    mean = indices.mean_comfort_standard(weighted)
+    iso = indices.iso2631_comfort(ax, ay, az, RATE, (1.4, 1.4, 1.0))
+    values = point.values
+    assert values["N_MV"] == mean["N_MV"] and values["N_MV_zones"] == mean["zones"]
+    assert values["N_VD"] == indices.standing_comfort(weighted)
+    assert values["N_VA"] == indices.seated_comfort(weighted) and values["N_VA"] is not None
+    assert values["Cc_z_max"] == float(np.max(indices.continuous_comfort(weighted)["Cc_z"]))
+    assert values["Wz_lateral"] == indices.sperling_spectral(ay, RATE, "lateral")
+    assert values["a_v_iso2631"] == iso["a_v"] and values["a_wx_iso2631"] == iso["a_wx"]
+    assert point.vertical_weighting == "Wb_env" and point.duration_s == pytest.approx(40.0)
+    assert point.complete_zone is False and point.blocks_per_zone == [8]
+    # every index of the table has its value, and the study's columns are rows of the table
+    assert {index.key for index in indices.INDEX_TABLE} <= set(values)
+    assert indices.STUDY_INDEX_KEYS == ("N_MV", "N_VD", "Wz_lateral", "Wz_vertical")
+
+
+def test_evaluate_point_from_a_start_sample():
+    # weighted from the first sample, evaluated from ``start`` on (a run's fade-in): not the same as
+    # evaluating the tail alone, whose filters would start cold
+    ax, ay, az, *_ = _floor_and_seat()
+    start = int(7.5 * RATE)
+    point = indices.evaluate_point(ax, ay, az, RATE, start=start)
+    weighted = indices.weight_channels(ax, ay, az, RATE)
+    tail = indices.WeightedChannels(RATE, weighted.floor_x[start:], weighted.floor_y[start:],
+                                    weighted.floor_z[start:])
+    assert point.values["N_MV"] == indices.mean_comfort_standard(tail)["N_MV"]
+    assert point.values["N_VD"] == indices.standing_comfort(tail)
+    assert point.values["Wz_vertical"] == indices.sperling_spectral(az[start:], RATE, "vertical")
+    assert point.values["a_wz_iso2631"] == indices.rms(indices.apply_weighting(az, RATE, "Wk")[start:])
+    assert point.values["N_VA"] is None and point.duration_s == pytest.approx(32.5)
+    assert point.values["a_wz_iso2631"] != indices.iso2631_comfort(ax[start:], ay[start:], az[start:], RATE)["a_wz"]

@@ -123,7 +123,7 @@ def test_fit_recovers_synthetic_parameters_within_5_percent(write, tmp_path, ide
     spec = write("fit.yaml", FIT_SPEC)
     out = tmp_path / "fit"
     assert main(["fit", str(spec), "--data", str(data), "-o", str(out)]) == 0
-    summary = json.loads((out / "fit_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["converged"] is True
     for key, value in TRUE.items():
         assert summary["parameters"][key] == pytest.approx(value, rel=0.05), key
@@ -156,7 +156,7 @@ def test_fit_reproduces_the_paper_parameters_from_railsim_rig_output(write, tmp_
                      .replace("../vehicles", str(ROOT / "vehicles")).replace("  variant: full", "  variant: base"))
     out = tmp_path / "fit"
     assert main(["fit", str(fit_spec), "--data", str(tmp_path / "rig" / "rig.csv"), "-o", str(out)]) == 0
-    summary = json.loads((out / "fit_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     for key in ("vertical.lumped.air_mass", "vertical.lumped.elastic_stiffness", "vertical.lumped.volume_stiffness",
                 "vertical.lumped.orifice_damping"):
         assert summary["parameters"][key] == pytest.approx(TRUE[key], rel=1e-3), key
@@ -191,7 +191,7 @@ def test_loop_at_one_frequency_cannot_separate_the_maxwell_element(write, tmp_pa
     out = tmp_path / "fit"
     assert main(["fit", str(write("fit.yaml", LOOP_SPEC)), "--data", str(data), "-o", str(out)]) == 1
     assert "do not determine all free parameters" in capsys.readouterr().err
-    summary = json.loads((out / "fit_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["converged"] is False and summary["standard_errors"]["horizontal.maxwell_stiffness"] is None
 
 
@@ -203,7 +203,7 @@ def test_fitted_file_extends_and_loop_fit(write, tmp_path, identified):
     data = _loop_csv(tmp_path / "loop.csv", identified, w, t)
     out = tmp_path / "fit"
     assert main(["fit", str(write("fit.yaml", LOOP_SPEC)), "--data", str(data), "-o", str(out)]) == 0
-    summary = json.loads((out / "fit_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["kind"] == "force_displacement" and summary["converged"]
     truth = {"horizontal.elastic_stiffness": 154e3, "horizontal.maxwell_stiffness": 82.26e3,
              "horizontal.maxwell_damping": 1.109e3}  # Fig. 15 caption

@@ -270,7 +270,7 @@ def test_rig_and_fit_reports_in_chromium(browser, tmp_path):
     assert main(["rig", str(REPO / "examples" / "airspring_paper.yaml"), "-o", str(rig), "--no-progress", "--set",
                  "rig.frequencies={start: 0.5 Hz, stop: 20 Hz, step: 0.5 Hz}"]) == 0
     content = _check_report(browser, tmp_path, rig, "rig", ["rig.png", "hysteresis.png"], height=1900)
-    summary = json.loads((rig / "rig_summary.json").read_text())
+    summary = json.loads((rig / "summary.json").read_text())
     full = summary["variants"]["full"]
     # the key figures of the page are the summary's: the loss-angle maximum and where it is, K_dyn at 4 Hz
     assert f"{full['max_loss_angle_deg']:.1f}°" in content["text"]
@@ -283,7 +283,7 @@ def test_rig_and_fit_reports_in_chromium(browser, tmp_path):
     assert main(["fit", str(REPO / "examples" / "airspring_fit_paper.yaml"), "--data", str(rig / "rig.csv"),
                  "-o", str(fit)]) == 0
     content = _check_report(browser, tmp_path, fit, "fit", ["fit.png"], height=1700)
-    summary = json.loads((fit / "fit_summary.json").read_text())
+    summary = json.loads((fit / "summary.json").read_text())
     assert "converged" in content["text"] and "vertical.lumped.air_mass" in content["text"]
     mass = summary["parameters"]["vertical.lumped.air_mass"]
     assert mass == pytest.approx(198.385, rel=0.01)  # the paper's identified air mass, Figs. 13-14
@@ -296,7 +296,7 @@ def test_track_report_in_chromium(browser, tmp_path):
     assert main(["track", str(REPO / "tracks" / "curve_r1200_cant150.yaml"), "-o", str(out)]) == 0
     content = _check_report(browser, tmp_path, out, "track", ["track.png", "psd.png", "d1_windows.png"],
                             height=1700)
-    quality = json.loads((out / "track_summary.json").read_text())["en13848_d1_standard_deviation"]
+    quality = json.loads((out / "summary.json").read_text())["en13848_d1_standard_deviation"]
     assert "Track quality (EN 13848 D1)" in content["headings"]
     for channel in ("vertical", "alignment"):
         assert f"{quality[channel]['mean_mm']:.2f}" in content["text"]
@@ -308,7 +308,7 @@ def test_contact_report_in_chromium(browser, tmp_path):
     assert main(["contact", "--wheel", "S1002", "--rail", "UIC60", "-o", str(out)]) == 0
     content = _check_report(browser, tmp_path, out, "contact",
                             ["conicity.png", "profiles.png", "delta_r_and_contact_angles.png"], height=1600)
-    conicity = json.loads((out / "contact_summary.json").read_text())["equivalent_conicity_at_3mm"]
+    conicity = json.loads((out / "summary.json").read_text())["equivalent_conicity_at_3mm"]
     assert 0.1 < conicity < 0.3  # new S1002 on UIC60 1:40 at 1435/1360 mm: 0.184 when this test was written
     assert f"{conicity:.3f}" in content["text"] and "EN 15302" in content["text"]
 
@@ -319,7 +319,7 @@ def test_modes_report_in_chromium(browser, tmp_path):
     assert main(["modes", str(REPO / "vehicles" / "manchester_bm1.yaml"), "--speed", "100 km/h", "-o", str(out)]) == 0
     shapes = sorted(path.name for path in out.glob("mode_*.png"))
     content = _check_report(browser, tmp_path, out, "modes", shapes, height=1700)
-    modes = json.loads((out / "modes.json").read_text())["modes"]
+    modes = json.loads((out / "summary.json").read_text())["modes"]
     assert len(shapes) == len(modes) >= 10
     low = [mode for mode in modes if mode["damping_ratio"] < 0.05]
     # BM1 has no longitudinal damper: its longitudinal modes are the lightly damped ones, marked red
@@ -334,7 +334,7 @@ def test_stability_report_in_chromium(browser, tmp_path):
                  "5", "-o", str(out), "--no-progress"]) == 0
     content = _check_report(browser, tmp_path, out, "stability", ["root_locus.png", "root_locus_plane.png"],
                             height=1500)
-    summary = json.loads((out / "stability.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     critical = summary["linear_critical_speed_mps"]
     assert 70 < critical < 100  # BM1 at conicity 0.18: hunting near 85 m/s (docs/modes.md)
     assert f"{critical:.2f} m/s" in content["text"]
@@ -355,5 +355,5 @@ def test_comfort_report_in_chromium(browser, tmp_path):
     assert main(["comfort", str(data), "-o", str(out)]) == 0
     content = _check_report(browser, tmp_path, out, "comfort",
                             ["weighted_rms.png", "continuous_comfort.png", "psd.png"], height=1500)
-    summary = json.loads((out / "comfort.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert f"{summary['N_MV']:.3g}" in content["text"] and summary["words"]["N_MV"] in content["text"]

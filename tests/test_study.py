@@ -2,6 +2,7 @@
 
 import pytest
 
+from railsim.config import InputError
 from railsim.jobs.compare import expand_cases, run_study
 from tests.conftest import ROOT
 
@@ -55,3 +56,10 @@ def test_local_study_failure_skip_and_dask(write, tmp_path):
             assert dask_table.loc[case, column] == pytest.approx(third.loc[case, column], rel=1e-9, nan_ok=True)
         assert dask_table.loc[case, "q_p99_85_n"] > 0  # a real number, compared above
     assert dask_table.loc["broken", "status"] == "failed"
+
+
+def test_a_case_folder_cannot_be_a_file_of_the_study(write):
+    # DIR/summary.json is the study's own summary: a variant of that name would need DIR/summary.json/
+    path = write("s.yaml", STUDY.replace("  broken:", "  summary.json:"))
+    with pytest.raises(InputError, match=r"the case 'summary.json' would have the folder of a file the study writes"):
+        expand_cases(path)

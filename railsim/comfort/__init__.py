@@ -6,10 +6,15 @@ Plain functions on numpy arrays; must not import Exudyn, railsim.config, airspri
 from railsim.comfort.indices import (
     BLOCK_S,
     CC_SCALE,
+    INDEX_TABLE,
     ISO_SCALE,
     N_SCALE,
+    STUDY_INDEX_KEYS,
     WZ_SCALE,
+    Index,
+    PointComfort,
     continuous_comfort,
+    evaluate_point,
     iso2631_comfort,
     mean_comfort_standard,
     scale_word,
@@ -23,7 +28,7 @@ from railsim.comfort.weighting import WEIGHTINGS, Weighting, apply_weighting, ge
 
 __all__ = [
     "WEIGHTINGS", "Weighting", "apply_weighting", "get_weighting",
-    "BLOCK_S", "CC_SCALE", "ISO_SCALE", "N_SCALE", "WZ_SCALE", "continuous_comfort", "iso2631_comfort",
-    "mean_comfort_standard", "scale_word", "seated_comfort", "sperling_sinusoid", "sperling_spectral",
-    "standing_comfort", "weight_channels",
+    "BLOCK_S", "CC_SCALE", "INDEX_TABLE", "ISO_SCALE", "N_SCALE", "STUDY_INDEX_KEYS", "WZ_SCALE", "Index",
+    "PointComfort", "continuous_comfort", "evaluate_point", "iso2631_comfort", "mean_comfort_standard",
+    "scale_word", "seated_comfort", "sperling_sinusoid", "sperling_spectral", "standing_comfort", "weight_channels",
 ]

@@ -18,7 +18,8 @@ chapter on ride quality, and the classic single-frequency form.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from typing import NamedTuple
 
 import numpy as np
 from scipy import signal as sps
@@ -44,17 +45,47 @@ WZ_SCALE = ((1.0, "just noticeable"), (2.0, "clearly noticeable"), (2.5, "more p
             (3.5, "extremely irregular, unpleasant, annoying"), (4.0, "extremely unpleasant"),
             (math.inf, "harmful for prolonged exposure"))
 
-# The indices of one measuring point as railsim reports them (railsim comfort's table, its JSON words, the
-# comfort report): (key, meaning, unit in SI text, "" for none, the scale of its words).
-INDEX_TABLE = (("N_MV", "EN 12299 mean comfort, standard method", "", N_SCALE),
-               ("N_VD", "EN 12299 standing comfort", "", N_SCALE),
-               ("N_VA", "EN 12299 seated comfort", "", N_SCALE),
-               ("Cc_x_max", "continuous comfort, longitudinal (max)", "m/s^2", CC_SCALE),
-               ("Cc_y_max", "continuous comfort, lateral (max)", "m/s^2", CC_SCALE),
-               ("Cc_z_max", "continuous comfort, vertical (max)", "m/s^2", CC_SCALE),
-               ("Wz_lateral", "Sperling ride index, lateral", "", WZ_SCALE),
-               ("Wz_vertical", "Sperling ride index, vertical", "", WZ_SCALE),
-               ("a_v_iso2631", "ISO 2631-1 vibration total value", "m/s^2", ISO_SCALE))
+
+class Index(NamedTuple):
+    """One comfort index of a measuring point, as railsim reports it.
+
+    Attributes
+    ----------
+    key : str
+        Its key in :func:`evaluate_point`'s values, the run summary and ``railsim comfort``'s JSON.
+    meaning : str
+        What it is, in words (the comfort table's last column).
+    unit : str
+        Its unit in SI text ("m/s^2"); "" for none.
+    scale : sequence of (float, str)
+        The scale of its words (:func:`scale_word`).
+    label : str
+        Short column heading of the run report and the study table.
+    study : bool
+        Whether ``railsim compare`` shows it (its worst measuring point) in the comparison table.
+    """
+
+    key: str
+    meaning: str
+    unit: str
+    scale: tuple
+    label: str
+    study: bool = False
+
+
+# The indices of one measuring point, one row each: railsim comfort's table and JSON words, the comfort report, the
+# run report's comfort table (the indices a run has) and, with study=True, the columns of railsim compare. Adding an
+# index: its function, its row here, and its value in evaluate_point.
+INDEX_TABLE = (Index("N_MV", "EN 12299 mean comfort, standard method", "", N_SCALE, "N_MV", study=True),
+               Index("N_VD", "EN 12299 standing comfort", "", N_SCALE, "N_VD", study=True),
+               Index("N_VA", "EN 12299 seated comfort", "", N_SCALE, "N_VA"),
+               Index("Cc_x_max", "continuous comfort, longitudinal (max)", "m/s^2", CC_SCALE, "Cc_x max"),
+               Index("Cc_y_max", "continuous comfort, lateral (max)", "m/s^2", CC_SCALE, "Cc_y max"),
+               Index("Cc_z_max", "continuous comfort, vertical (max)", "m/s^2", CC_SCALE, "Cc_z max"),
+               Index("Wz_lateral", "Sperling ride index, lateral", "", WZ_SCALE, "Wz lateral", study=True),
+               Index("Wz_vertical", "Sperling ride index, vertical", "", WZ_SCALE, "Wz vertical", study=True),
+               Index("a_v_iso2631", "ISO 2631-1 vibration total value", "m/s^2", ISO_SCALE, "a_v ISO 2631"))
+STUDY_INDEX_KEYS = tuple(index.key for index in INDEX_TABLE if index.study)  # railsim compare's comfort columns
 
 
 def scale_word(value: float, scale) -> str:
@@ -373,7 +404,7 @@ def continuous_comfort(w: WeightedChannels) -> dict:
     return {"time_s": times, "Cc_x": cc_x, "Cc_y": cc_y, "Cc_z": cc_z}
 
 
-def iso2631_comfort(ax, ay, az, rate: float, k=(1.0, 1.0, 1.0)) -> dict:
+def iso2631_comfort(ax, ay, az, rate: float, k=(1.0, 1.0, 1.0), start: int = 0) -> dict:
     """ISO 2631-1 comfort: weighted r.m.s. per axis and the vibration total value.
 
     a_v = sqrt(sum (k_i a_wi)^2) with x, y weighted Wd and z weighted Wk (clause 8.2).
@@ -387,6 +418,9 @@ def iso2631_comfort(ax, ay, az, rate: float, k=(1.0, 1.0, 1.0)) -> dict:
     k : tuple of float, optional
         Multiplying factors (k_x, k_y, k_z): (1, 1, 1) for comfort (default); (1.4, 1.4, 1) is the
         health evaluation's.
+    start : int, optional
+        First sample evaluated (default 0): the records are weighted from their beginning, so the
+        filters have settled there, and the r.m.s. is taken from ``start`` on (a run's fade-in).
 
     Returns
     -------
@@ -399,7 +433,7 @@ def iso2631_comfort(ax, ay, az, rate: float, k=(1.0, 1.0, 1.0)) -> dict:
            whole-body vibration, clauses 6 (weighted r.m.s., total value) and 8 (comfort), Annex A
        (Wd, Wk).
     """
-    a_w = [rms(apply_weighting(a, rate, name)) for a, name in ((ax, "Wd"), (ay, "Wd"), (az, "Wk"))]
+    a_w = [rms(apply_weighting(a, rate, name)[start:]) for a, name in ((ax, "Wd"), (ay, "Wd"), (az, "Wk"))]
     a_v = math.sqrt(sum((ki * ai) ** 2 for ki, ai in zip(k, a_w)))
     return {"a_wx": a_w[0], "a_wy": a_w[1], "a_wz": a_w[2], "a_v": a_v}
 
@@ -502,3 +536,107 @@ def sperling_sinusoid(peak_acceleration: float, frequency: float, direction: str
            Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
     """
     return float((sperling_weighting(frequency, direction) * peak_acceleration * 100.0) ** 0.3)
+
+
+# ---------------------------------------------------------------- one measuring point
+
+@dataclass
+class PointComfort:
+    """The comfort of one measuring point, as :func:`evaluate_point` gives it.
+
+    Attributes
+    ----------
+    values : dict
+        Every index of :data:`INDEX_TABLE` by its key (``N_VA`` None without seat and backrest
+        channels), and the figures behind them: ``N_MV_zones`` (N_MV of each 5 min zone) and the
+        ISO 2631-1 weighted r.m.s. ``a_wx_iso2631``, ``a_wy_iso2631``, ``a_wz_iso2631`` (m/s^2).
+    vertical_weighting : str
+        The vertical weighting of the EN 12299 indices ("Wb" or "Wb_env").
+    duration_s : float
+        Length of the evaluated record, s.
+    complete_zone : bool
+        False when the evaluated record is shorter than EN 12299's 5 min zone.
+    blocks_per_zone : list of int
+        5 s blocks in each zone.
+    weighted : WeightedChannels
+        The weighted channels from the first evaluated sample on.
+    continuous : dict
+        The continuous comfort series (:func:`continuous_comfort`), time from the first evaluated sample.
+    """
+
+    values: dict
+    vertical_weighting: str
+    duration_s: float
+    complete_zone: bool
+    blocks_per_zone: list
+    weighted: WeightedChannels
+    continuous: dict
+
+
+def evaluate_point(ax, ay, az, rate: float, *, wb: str = "Wb", seat_y=None, seat_z=None, back_x=None,
+                   k=(1.0, 1.0, 1.0), start: int = 0) -> PointComfort:
+    """Every comfort index of one measuring point: EN 12299, ISO 2631-1 and Sperling's Wz.
+
+    The one evaluation behind the run summary and ``railsim comfort``. The records are weighted from
+    their first sample and evaluated from ``start`` on, so a run's fade-in settles the filters without
+    entering the indices.
+
+    Parameters
+    ----------
+    ax, ay, az : array_like
+        Floor accelerations in x, y, z, m/s^2, evenly sampled.
+    rate : float
+        Sample rate, Hz.
+    wb : str, optional
+        Vertical weighting of the EN 12299 indices: "Wb" (ISO 2631-4 / ISO 8041, default) or
+        "Wb_env" (the ENV 12299 form).
+    seat_y, seat_z, back_x : array_like, optional
+        Seat-pan lateral and vertical and backrest longitudinal accelerations, m/s^2; with all three
+        N_VA is evaluated, else it is None.
+    k : tuple of float, optional
+        ISO 2631-1 multiplying factors (k_x, k_y, k_z), default (1, 1, 1) for comfort.
+    start : int, optional
+        First sample evaluated (default 0, the whole record).
+
+    Returns
+    -------
+    PointComfort
+        The indices (``values``: N_MV, N_VD, N_VA, Cc_x/y/z_max, Wz_lateral, Wz_vertical, a_v_iso2631
+        and the figures behind them), the weighting used, the zone bookkeeping, and the weighted and
+        continuous-comfort series for plots.
+
+    References
+    ----------
+    .. [1] EN 12299:2009, Railway applications - Ride comfort for passengers - Measurement and
+           evaluation.
+    .. [2] ISO 2631-1:1997, Mechanical vibration and shock - Evaluation of human exposure to
+           whole-body vibration, clause 8 (comfort).
+    .. [3] E. Sperling, C. Betzhold, "Beitrag zur Beurteilung des Fahrkomforts in
+           Schienenfahrzeugen", Glasers Annalen 80 (1956) 314-320.
+    """
+    weighted = weight_channels(ax, ay, az, rate, wb, seat_y, seat_z, back_x)
+    if start:
+        def tail(samples):
+            return None if samples is None else samples[start:]
+
+        weighted = replace(weighted, floor_x=tail(weighted.floor_x), floor_y=tail(weighted.floor_y),
+                           floor_z=tail(weighted.floor_z), seat_y=tail(weighted.seat_y),
+                           seat_z=tail(weighted.seat_z), back_x=tail(weighted.back_x))
+    mean = mean_comfort_standard(weighted)
+    continuous = continuous_comfort(weighted)
+    iso = iso2631_comfort(ax, ay, az, rate, k, start)
+    values = {
+        "N_MV": mean["N_MV"],
+        "N_MV_zones": mean["zones"],
+        "N_VD": standing_comfort(weighted),
+        "N_VA": seated_comfort(weighted),
+        "Cc_x_max": float(np.max(continuous["Cc_x"])),
+        "Cc_y_max": float(np.max(continuous["Cc_y"])),
+        "Cc_z_max": float(np.max(continuous["Cc_z"])),
+        "Wz_lateral": sperling_spectral(np.asarray(ay)[start:], rate, "lateral"),
+        "Wz_vertical": sperling_spectral(np.asarray(az)[start:], rate, "vertical"),
+        "a_wx_iso2631": iso["a_wx"], "a_wy_iso2631": iso["a_wy"], "a_wz_iso2631": iso["a_wz"],
+        "a_v_iso2631": iso["a_v"],
+    }
+    return PointComfort(values, wb, weighted.duration, mean["complete_zone"], mean["blocks_per_zone"], weighted,
+                        continuous)

@@ -89,43 +89,23 @@ def read_input(path) -> list[FloorRecord]:
 
 
 def evaluate(record: FloorRecord, wb: str = "Wb") -> tuple[dict, indices.WeightedChannels, dict]:
-    """All comfort indices of one measuring point, with their scale words and notes."""
-    weighted = comfort.weight_channels(record.ax, record.ay, record.az, record.rate, wb=wb)
-    mean = comfort.mean_comfort_standard(weighted)
-    continuous = comfort.continuous_comfort(weighted)
-    iso = comfort.iso2631_comfort(record.ax, record.ay, record.az, record.rate)
-    n_vd, n_va = comfort.standing_comfort(weighted), comfort.seated_comfort(weighted)
+    """All comfort indices of one measuring point (railsim.comfort.evaluate_point), with their scale words and notes."""
+    point = comfort.evaluate_point(record.ax, record.ay, record.az, record.rate, wb=wb)
     notes = []
-    if not mean["complete_zone"]:
-        notes.append(f"record of {weighted.duration:.1f} s is shorter than the 5 min zone of EN 12299; "
-                     f"N_MV and N_VD are evaluated over {mean['blocks_per_zone'][0]} blocks of 5 s")
+    if not point.complete_zone:
+        notes.append(f"record of {point.duration_s:.1f} s is shorter than the 5 min zone of EN 12299; "
+                     f"N_MV and N_VD are evaluated over {point.blocks_per_zone[0]} blocks of 5 s")
     if record.rate < FULL_BAND_RATE_HZ:
         notes.append(f"sampled at {record.rate:.4g} Hz: the record holds content up to {record.rate / 2:.4g} Hz only, "
                      f"not the 80 Hz that EN 12299 and ISO 2631-1 evaluate to (>= {FULL_BAND_RATE_HZ:g} Hz needed); "
                      "indices may read low")
-    if n_va is None:
+    if point.values["N_VA"] is None:
         notes.append("N_VA needs seat-pan and backrest channels; none given")
-    result = {
-        "point": record.name,
-        "sample_rate_hz": record.rate,
-        "duration_s": weighted.duration,
-        "vertical_weighting": wb,
-        "N_MV": mean["N_MV"],
-        "N_MV_zones": mean["zones"],
-        "N_VD": n_vd,
-        "N_VA": n_va,
-        "Cc_x_max": float(np.max(continuous["Cc_x"])),
-        "Cc_y_max": float(np.max(continuous["Cc_y"])),
-        "Cc_z_max": float(np.max(continuous["Cc_z"])),
-        "Wz_lateral": comfort.sperling_spectral(record.ay, record.rate, "lateral"),
-        "Wz_vertical": comfort.sperling_spectral(record.az, record.rate, "vertical"),
-        "a_wx_iso2631": iso["a_wx"], "a_wy_iso2631": iso["a_wy"], "a_wz_iso2631": iso["a_wz"],
-        "a_v_iso2631": iso["a_v"],
-        "notes": notes,
-    }
+    result = {"point": record.name, "sample_rate_hz": record.rate, "duration_s": point.duration_s,
+              "vertical_weighting": point.vertical_weighting, **point.values, "notes": notes}
     # scale_word gives "n/a" for N_VA without seat channels (None)
-    result["words"] = {key: indices.scale_word(result[key], scale) for key, _, _, scale in indices.INDEX_TABLE}
-    return result, weighted, continuous
+    result["words"] = {index.key: indices.scale_word(result[index.key], index.scale) for index in indices.INDEX_TABLE}
+    return result, point.weighted, point.continuous
 
 
 def format_table(result: dict) -> str:
@@ -133,10 +113,10 @@ def format_table(result: dict) -> str:
     lines = [f"measuring point {result['point']}: {result['duration_s']:.1f} s at {result['sample_rate_hz']:g} Hz, "
              f"vertical weighting {result['vertical_weighting']}",
              f"{'index':<12} {'value':>9} {'unit':<6} {'scale':<28} meaning"]
-    for key, meaning, unit, _ in indices.INDEX_TABLE:
-        unit = unit or "-"
-        value = result[key]
+    for index in indices.INDEX_TABLE:
+        value = result[index.key]
         text = "n/a" if value is None or (isinstance(value, float) and math.isnan(value)) else f"{value:.3f}"
-        lines.append(f"{key:<12} {text:>9} {unit:<6} {result['words'][key]:<28} {meaning}")
+        lines.append(f"{index.key:<12} {text:>9} {index.unit or '-':<6} {result['words'][index.key]:<28} "
+                     f"{index.meaning}")
     lines += [f"note: {note}" for note in result["notes"]]
     return "\n".join(lines)

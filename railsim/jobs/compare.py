@@ -1,7 +1,7 @@
 """Studies: the variants, sweeps and seeds of a scenario, run on local processes or a Dask cluster.
 
 Each case is a fully resolved scenario; it runs as `railsim run` does into DIR/<case>/, and the
-study collects the indices into DIR/comparison.csv, DIR/comparison.html and DIR/study.json. One
+study collects the indices into DIR/comparison.csv, DIR/comparison.html and DIR/summary.json. One
 failing case is reported and does not stop the others.
 
 Resume rules: a case is done only when its folder holds the completion marker
@@ -39,17 +39,20 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from railsim import interrupt, results
+from railsim.comfort import STUDY_INDEX_KEYS
 from railsim.config import InputError, excerpt, load_tree, to_plain, validate
 from railsim.config.files import PATH_KEYS, expand_variants
 from railsim.config.schema import ScenarioSpec
 from railsim.config.yamlio import Mapping, Where, set_path
 from railsim.jobs import pool
+from railsim.outputs import SUMMARY_NAME, written_by
 from railsim.safety import flat_verdicts
 from railsim.units import UnitError, to_si
 
 STUDY_KEYS = ("variants", "sweep", "seeds")
-COLUMNS = ("case", "variant", "status", "N_MV", "N_VD", "Wz_lateral", "Wz_vertical",
-           *flat_verdicts(None), "real_time_factor", "error")  # EN 14363: each quantity, and _ok where it has a limit
+# comfort: railsim.comfort.INDEX_TABLE's study columns (worst measuring point); EN 14363: each quantity, and _ok
+# where it has a limit
+COLUMNS = ("case", "variant", "status", *STUDY_INDEX_KEYS, *flat_verdicts(None), "real_time_factor", "error")
 MAX_CASES = 10_000  # one study; each case is a vehicle run
 REQUIRED_OUTPUTS = ("summary.json", "timeseries.h5")  # what a finished case's marker must list
 GRACE_S = pool.GRACE_S  # after an interrupt, running local cases get this long to stop before their process is ended
@@ -232,6 +235,9 @@ def expand_cases(path, overrides=()) -> list[Case]:
     for case in cases:
         if case.name in names:  # only variant names written like generated parts can get here
             raise InputError(f"{where}: two cases would share the folder '{case.name}'; rename a variant")
+        if written_by("compare", case.name):  # DIR/summary.json, DIR/comparison.csv, ...: the study's own files
+            raise InputError(f"{where}: the case '{case.name}' would have the folder of a file the study writes "
+                             f"itself (DIR/{case.name}); rename the variant")
         names[case.name] = case
     return cases
 
@@ -521,7 +527,7 @@ def run_study(path, output_dir, jobs: int = 1, scheduler: str | None = None, ove
     results.write_csv(output / "comparison.csv", header,
                       [[row.get(key, "") for key in header] for row in rows])
     statuses = {case.name: records[case.name]["status"] for case in cases}
-    results.write_json(output / "study.json", {
+    results.write_json(output / SUMMARY_NAME, {
         "complete": all(status == "ok" for status in statuses.values()),
         "interrupted": interrupt.signal_name(),
         "cases": {case.name: {"status": _status(records[case.name]), "error": records[case.name]["error"],
@@ -551,8 +557,7 @@ def _row(case: Case, record: dict) -> dict:
            **case.parameters}
     summary = record.get("summary")
     if summary:
-        row.update({"N_MV": _worst(summary, "N_MV"), "N_VD": _worst(summary, "N_VD"),
-                    "Wz_lateral": _worst(summary, "Wz_lateral"), "Wz_vertical": _worst(summary, "Wz_vertical"),
+        row.update({**{key: _worst(summary, key) for key in STUDY_INDEX_KEYS},
                     **flat_verdicts(summary.get("safety", {}).get("en14363")),
                     "real_time_factor": summary.get("real_time_factor", float("nan"))})
     else:

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from railsim import results
+from railsim.outputs import SUMMARY_NAME
 from railsim.wheelrail import Layout, WheelsetOnTrack, contact_table, equivalent_conicity, load
 
 TABLE_COLUMNS = ("y_m", "r_left_m", "r_right_m", "delta_r_m", "contact_angle_left_rad", "contact_angle_right_rad",
@@ -103,7 +104,7 @@ def run_contact(wheel: str, rail: str, output_dir, inclination: str = "1/40", ga
                "half_contact_distance_m": table.half_contact_distance(),
                "equivalent_conicity_at_3mm": at_3mm, "two_point_contact_at_y_m": two_point,
                "software": results.software_versions()}
-    results.write_json(output / "contact_summary.json", summary)
+    results.write_json(output / SUMMARY_NAME, summary)
 
     from railsim.report.contact import plot_contact, write_contact_report
 

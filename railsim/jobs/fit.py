@@ -1,7 +1,7 @@
 """The `railsim fit` job: identify air-spring parameters from measured rig data by least squares.
 
 Reads the spec and data through railsim.config and railsim.airspring.fit; fits on the compiled rig
-(railsim.airspring.compiled_rig); writes through railsim.results: fit_summary.json, fitted_air_spring.yaml,
+(railsim.airspring.compiled_rig); writes through railsim.results: summary.json, fitted_air_spring.yaml,
 fit.csv and fit.png.
 """
 
@@ -22,6 +22,7 @@ from railsim.config import InputError, Mapping, load_tree, to_plain, validate
 from railsim.config.schema import AirSpringInput, FitSpec
 from railsim.config.yamlio import Where, set_path, where_of
 from railsim.jobs.rig import set_by_load
+from railsim.outputs import SUMMARY_NAME
 
 NOT_A_PARAMETER = ("not a numeric parameter of the air spring (give its key path in an air-spring file, as --set "
                    "writes it there, e.g. vertical.lumped.air_mass)")
@@ -152,7 +153,7 @@ def run_fit(spec_path, data_path, output_dir, overrides=()) -> dict:
         "wall_time_s": round(time.perf_counter() - started, 3),
         "software": results.software_versions(),
     }
-    results.write_json(output / "fit_summary.json", summary)
+    results.write_json(output / SUMMARY_NAME, summary)
     _write_fitted_yaml(output / "fitted_air_spring.yaml", builder, result, spec_path, data_path)
     _write_comparison(output, data, result, settings, spec.description or Path(spec_path).stem)
     results.write_yaml(output / "spec.resolved.yaml", to_plain(tree))

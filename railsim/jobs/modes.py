@@ -15,6 +15,7 @@ from tqdm.auto import tqdm
 
 from railsim import modes, results
 from railsim.config import InputError, load_single, load_variants
+from railsim.outputs import SUMMARY_NAME, written_by
 from railsim.units import to_si
 
 HUNTING_THRESHOLD = 0.5e-3  # m: a wheelset lateral amplitude below this counts as no hunting
@@ -74,6 +75,11 @@ def run_modes(path, speed: float | None, how: modes.Linearisation, output_dir=No
               max_frequency: float = 30.0) -> dict:
     """Modes of the file's vehicle; with variants, of each ({"variants": [...]}, one folder each)."""
     vehicles = load_vehicles(path, overrides)
+    if output_dir is not None and len(vehicles) > 1:  # one folder per variant, beside the top's own files
+        for name, _, _ in vehicles:
+            if written_by("modes", name):
+                raise InputError(f"{path}: variants.{name}: its folder would be a file that railsim modes writes "
+                                 f"itself (DIR/{name}); rename the variant")
     summaries = []
     for name, spec, scenario_speed in vehicles:
         chosen = speed if speed is not None else scenario_speed
@@ -91,7 +97,7 @@ def run_modes(path, speed: float | None, how: modes.Linearisation, output_dir=No
         return summaries[0]
     combined = {"variants": summaries}
     if output_dir is not None:
-        results.write_json(Path(output_dir) / "modes.json", combined)
+        results.write_json(Path(output_dir) / SUMMARY_NAME, combined)
     return combined
 
 
@@ -108,7 +114,7 @@ def _vehicle_modes(spec, speed, how, output, max_frequency) -> dict:
         results.write_csv(output / "modes.csv", ("name", "frequency_hz", "damping_ratio", "damped_frequency_hz"),
                           [[m.name, m.frequency_hz, m.damping_ratio, m.damped_frequency_hz] for m in found])
         plot_mode_shapes(found, system, spec, output)
-        results.write_json(output / "modes.json", summary)
+        results.write_json(output / SUMMARY_NAME, summary)
     return summary
 
 
@@ -166,7 +172,7 @@ def run_stability(path, speed_range, points: int, how: modes.Linearisation, outp
         from railsim.report.modes import plot_root_locus
 
         plot_root_locus(summary, Path(output_dir))
-        results.write_json(Path(output_dir) / "stability.json", summary)
+        results.write_json(Path(output_dir) / SUMMARY_NAME, summary)
         from railsim.report.modes import write_stability_report
 
         write_stability_report(summary, path, Path(output_dir), nonlinear or {})

@@ -20,6 +20,7 @@ from railsim.airspring.rig import RigSettings, check_test, run_rig
 from railsim.config import InputError, Variant, load_variants, to_plain
 from railsim.config.yamlio import where_of
 from railsim.jobs import pool
+from railsim.outputs import SUMMARY_NAME
 
 # the last two columns make rig.csv a valid input of `railsim fit` (railsim.airspring.fit.read_measured)
 CSV_HEADER = ("variant", "frequency_hz", "dynamic_stiffness_n_per_m", "loss_angle_deg", "amplitude_m", "direction")
@@ -105,7 +106,7 @@ def study_summary(rows) -> dict:
 
 
 def run_rig_spec(spec_path, output_dir, overrides=(), jobs: int = 1, progress: bool = True) -> dict:
-    """Run every variant of a rig specification; write rig.csv, rig.png, rig_summary.json and more.
+    """Run every variant of a rig specification; write rig.csv, rig.png, summary.json and more.
 
     Returns the summary (also written). Failed tests are left out of rig.csv, listed under
     ``failed_tests`` and make ``complete`` false. Raises railsim.config.InputError on bad input.
@@ -134,7 +135,7 @@ def run_rig_spec(spec_path, output_dir, overrides=(), jobs: int = 1, progress: b
     if interrupt.requested():  # no partial rig.csv: only a summary that says what happened
         summary = {"complete": False, "message": f"interrupted ({interrupt.signal_name()})",
                    "tests_done": sum(o.error is None for o in outcomes), "tests": len(outcomes)}
-        results.write_json(output / "rig_summary.json", summary)
+        results.write_json(output / SUMMARY_NAME, summary)
         return summary
     done = [o for o in outcomes if o.error is None]
 
@@ -184,7 +185,7 @@ def run_rig_spec(spec_path, output_dir, overrides=(), jobs: int = 1, progress: b
         "jobs": jobs,
         "software": results.software_versions(),
     }
-    results.write_json(output / "rig_summary.json", summary)
+    results.write_json(output / SUMMARY_NAME, summary)
     results.write_yaml(output / "spec.resolved.yaml", {v.name: to_plain(v.tree) for v in variants})
     from railsim.report.rig import write_rig_report
 

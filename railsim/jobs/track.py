@@ -11,7 +11,8 @@ import numpy as np
 
 from railsim import results
 from railsim.config import load_single, to_plain
-from railsim.config.tracks import build_geometry, build_irregularities
+from railsim.config.build import build_geometry, build_irregularities
+from railsim.outputs import SUMMARY_NAME
 from railsim.track import CHANNELS, d1_standard_deviations
 
 CSV_COLUMNS = ("s_m", "vertical_left_m", "vertical_right_m", "lateral_left_m", "lateral_right_m",
@@ -20,7 +21,7 @@ CSV_COLUMNS = ("s_m", "vertical_left_m", "vertical_right_m", "lateral_left_m", "
 
 
 def run_track(path, output_dir, overrides=()) -> dict:
-    """Build the track of ``path``; write irregularities.csv, track_summary.json, the plots and the report."""
+    """Build the track of ``path``; write irregularities.csv, summary.json, the plots and the report."""
     variant = load_single(path, overrides, "track")
     spec = variant.spec.track
     geometry = build_geometry(spec)
@@ -60,7 +61,7 @@ def run_track(path, output_dir, overrides=()) -> dict:
         "quality_window_m": 200.0,
         "software": results.software_versions(),
     }
-    results.write_json(output / "track_summary.json", summary)
+    results.write_json(output / SUMMARY_NAME, summary)
     results.write_yaml(output / "track.resolved.yaml", to_plain(variant.tree))
 
     from railsim.report.track import _present_channels, plot_d1_windows, plot_psd, plot_track, write_track_report

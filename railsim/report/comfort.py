@@ -95,12 +95,12 @@ def write_comfort_report(summaries: list, suffixes: list, input_path, output) ->
                                           ("vertical weighting", first["vertical_weighting"])], software))
     header = ["index", "meaning"] + [s["point"] for s in summaries]
     rows = []
-    for key, meaning, unit, _ in INDEX_TABLE:
-        unit = unit.replace("^2", "²")
-        cells = [key + (f" [{unit}]" if unit else ""), meaning]
+    for index in INDEX_TABLE:
+        unit = index.unit.replace("^2", "²")
+        cells = [index.key + (f" [{unit}]" if unit else ""), index.meaning]
         for summary in summaries:
-            value = summary.get(key)
-            word = summary.get("words", {}).get(key, "")
+            value = summary.get(index.key)
+            word = summary.get("words", {}).get(index.key, "")
             cells.append("n/a" if value is None else f"{page.number(value, 3)} ({word})")
         rows.append(cells)
     by_note: dict = {}

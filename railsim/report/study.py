@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.figure import Figure  # no pyplot: the user's backend and figures stay as they are
 from scipy import signal
 
+from railsim.comfort.indices import INDEX_TABLE
 from railsim.report.run import limit_decades
 from railsim.results import read_timeseries, save_figure
 from railsim.safety import flat_verdicts
@@ -97,8 +98,9 @@ def write_comparison(cases, rows, parameter_keys, output, study_path=None, air_s
     if _air_spring_plot(air_springs, output):
         images.append("comparison_air_springs.png")
     verdicts = [key for key in flat_verdicts(None) if not key.endswith("_ok") and key != "safety_passed"]
-    header = ["case", "status"] + parameter_keys + ["N_MV", "N_VD", "Wz_lateral", "Wz_vertical", *verdicts,
-                                                    "safety_passed", "real_time_factor", "error"]
+    comfort = [index for index in INDEX_TABLE if index.study]  # the comfort columns: worst measuring point
+    header = ["case", "status"] + parameter_keys + [index.key for index in comfort] + [
+        *verdicts, "safety_passed", "real_time_factor", "error"]
 
     def cell(value, row, key):
         verdict = row.get(f"{key}_ok", row.get(key) if key == "safety_passed" else None)
@@ -119,8 +121,9 @@ def write_comparison(cases, rows, parameter_keys, output, study_path=None, air_s
         if key in _LABELS:
             label, _, unit, _ = _LABELS[key]
             return f"{label} [{unit.strip()}]" if unit.strip() else label
-        return {"N_MV": "N_MV", "N_VD": "N_VD", "Wz_lateral": "Wz lateral", "Wz_vertical": "Wz vertical",
-                "safety_passed": "EN 14363 passed", "real_time_factor": "real-time factor"}.get(key, key)
+        labels = {index.key: index.label + (f" [{index.unit.replace('^2', '²')}]" if index.unit else "")
+                  for index in comfort}
+        return {**labels, "safety_passed": "EN 14363 passed", "real_time_factor": "real-time factor"}.get(key, key)
 
     table = page.table([title(h) for h in header],
                        [[cell(scaled(row.get(h, ""), h), row, h) for h in header] for row in rows])
@@ -133,9 +136,10 @@ def write_comparison(cases, rows, parameter_keys, output, study_path=None, air_s
     report.section("Inputs", page.inputs([("study", None if study_path is None else str(study_path))],
                                          [("cases", len(rows)), ("parameters", ", ".join(parameter_keys) or None)],
                                          software))
-    report.section("Cases", page.paragraph("N_MV, N_VD, Wz: worst measuring point. EN 14363 quantities "
-                                           "(docs/safety.md): green within the limit, red over it; dQ/Q0 is "
-                                           "information only. Each case name links to its own run report."), table)
+    report.section("Cases", page.paragraph(f"{', '.join(index.label for index in comfort)}: worst measuring point. "
+                                           "EN 14363 quantities (docs/safety.md): green within the limit, red over "
+                                           "it; dQ/Q0 is information only. Each case name links to its own run "
+                                           "report."), table)
     captions = {"comparison_psd.png": ("Floor acceleration spectra per case",
                                        "Welch PSDs of the centre floor's lateral and vertical accelerations "
                                        "[(m/s²)²/Hz] against frequency [Hz], one line per case."),

@@ -72,6 +72,6 @@ def test_the_only_worker_dies(scheduler, tmp_path):
     assert finished, status  # the cases before the death are kept ...
     for name in finished:  # ... and marked done
         assert (out / name / results.COMPLETE_MARKER).exists()
-    record = json.loads((out / "study.json").read_text())
+    record = json.loads((out / "summary.json").read_text())
     assert record["complete"] is False
     assert "no worker for 3 s" in dict(zip(table["case"], table["error"]))[lost[0]]

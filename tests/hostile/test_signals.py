@@ -73,7 +73,7 @@ def test_compare_stops_promptly_and_marks_its_cases(jobs, number, tmp_path):
     assert code == 130, err
     one_line(err, f"railsim compare: interrupted ({signal.Signals(number).name}); results in {out}/ are incomplete")
     assert stopped_after < 10
-    record = json.loads((out / "study.json").read_text())
+    record = json.loads((out / "summary.json").read_text())
     assert record["complete"] is False and record["interrupted"] == signal.Signals(number).name
     status = {name: case["status"] for name, case in record["cases"].items()}
     assert sorted(status.values()).count("interrupted") == jobs, status
@@ -115,7 +115,7 @@ def test_track_interrupted_leaves_no_partial_file(tmp_path):
     code, err = interrupt_cli(["track", path, "-o", out], after=2.5, timeout=30)
     assert code == 130, err
     one_line(err, "railsim track: interrupted (SIGINT)")
-    assert not (out / "irregularities.csv").exists() or (out / "track_summary.json").exists()
+    assert not (out / "irregularities.csv").exists() or (out / "summary.json").exists()
     assert not list(out.glob(".*.tmp")) if out.exists() else True
 
 
@@ -216,7 +216,7 @@ def test_run_interrupted_keeps_its_results_marked_incomplete(tmp_path):
 
 
 def test_rig_interrupted_writes_no_partial_csv(tmp_path):
-    # SIGINT during a rig sweep: it stops after the test under way, writes rig_summary.json with
+    # SIGINT during a rig sweep: it stops after the test under way, writes summary.json with
     # complete false and no rig.csv, and exits 130 with one line
     out = tmp_path / "rig"
     spec = ROOT_EXAMPLES / "airspring_reservoir_study.yaml"
@@ -224,5 +224,5 @@ def test_rig_interrupted_writes_no_partial_csv(tmp_path):
     assert code == 130, err
     one_line(err, "interrupted (SIGINT)")
     assert not (out / "rig.csv").exists()
-    summary = json.loads((out / "rig_summary.json").read_text())
+    summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is False and summary["tests_done"] < summary["tests"]

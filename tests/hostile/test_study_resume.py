@@ -43,7 +43,7 @@ def test_a_finished_case_holds_a_marker_and_is_skipped(tmp_path):
     assert marker["outputs"]["summary.json"]["sha256"] == results.file_digest(out / "a" / "summary.json")
     again = run_study(path, out, run=fakes.quick_run, progress=False)
     assert statuses(again) == {"a": "ok (skipped)", "b": "ok (skipped)"}
-    assert json.loads((out / "study.json").read_text())["complete"] is True
+    assert json.loads((out / "summary.json").read_text())["complete"] is True
 
 
 @pytest.mark.parametrize("damage", ["truncated summary", "summary not json", "lost timeseries", "changed timeseries",
