@@ -8,6 +8,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_connector  # noqa: E402
+import bench_kernel  # noqa: E402
 import bench_native  # noqa: E402
 import bench_rig_study  # noqa: E402
 import bench_vehicle  # noqa: E402
@@ -25,11 +26,13 @@ def main() -> None:
     wheelrail = bench_wheelrail.main(repeats=3)
     print("== compiled dispatch: per-call cost of a Python callback against the C++ trampoline")
     native = bench_native.main(repeats=5)
+    print("== vehicle kernel: per-stage cost of its parts")
+    kernel = bench_kernel.main(repeats=7)
     print("== vehicle: reference run vs built-in skeleton")
     vehicle = bench_vehicle.main(60.0, runs=5)
     out = Path(__file__).resolve().parent / "out" / "bench.json"
     write_json(out, {"connector": connector, "rig_study": study, "wheelrail": wheelrail, "native": native,
-                     "vehicle": vehicle,
+                     "kernel": kernel, "vehicle": vehicle,
                      "software": software_versions()})
     print(f"written {out}")
 

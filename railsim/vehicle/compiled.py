@@ -28,7 +28,7 @@ from railsim.vehicle import kernel as vk
 from railsim.vehicle.kernel import speed_holder_force  # noqa: F401  (re-exported)
 from railsim.wheelrail import kernel as wr
 
-RING_STEPS = 16384  # rows of the ring buffer of the step records (drained every 0.05 s of simulated time)
+RING_STEPS = 16384  # rows of the ring buffer of the step records (drained every simulation.DRAIN_PERIOD)
 RING_OUTPUTS = 2048  # rows of the ring buffer of the output records
 
 STOP_MESSAGES = {
@@ -84,12 +84,13 @@ class CompiledForces:
     parameters, initial states, the AIR_SPRING elements' indices in the circuit's spring order) of
     the air springs' pneumatic circuit (airspring/circuit.py), or None; ``flexible``: (slot of the
     carbody's modal node among ``bodies``, (points, modes, 6) mode shapes at the FLEX_POINT points) of a
-    flexible carbody (vehicle/flexible.py), or None.
+    flexible carbody (vehicle/flexible.py), or None; ``weights``: -m g of the first len(weights) slots (the
+    rigid bodies' gravity, in the kernel instead of Exudyn loads), or None.
     """
 
     def __init__(self, mbs, bodies: list, wheelset_slots: list, contact=None, elements=(), air_parameters=(),
                  tables=None, track_slots=None, speed_hold=None, native_dispatch: bool | None = None, circuit=None,
-                 flexible=None):
+                 flexible=None, weights=None):
         self.mbs = mbs
         self.contact = contact
         self.nodes = list(bodies)
@@ -172,6 +173,10 @@ class CompiledForces:
         d.set(vk.CIRCUIT_SPRINGS, circuit[2] if circuit is not None else [], np.int64)
         springs = len(circuit[2]) if circuit is not None else 0
         d.set(vk.CIRCUIT_OUT, np.zeros((springs, air_circuit.OUT_SIZE)))
+        # gravity on the rigid bodies, -m g per slot (weights; empty: Exudyn's own loads carry it)
+        d.set(vk.WEIGHTS, np.asarray(weights if weights is not None else [], dtype=float))
+        d.set(vk.WORK, np.zeros(vk.work_size(len(references) + (1 if self.state_count else 0), shapes.shape[0],
+                                             int(scalars[vk.FLEX_MODES]), springs)))
         self.latest_wheels = d.set(vk.LATEST_WHEELS, np.zeros(1 + 2 * len(wheelsets) * len(wr.DETAILS)))
         self.latest_elements = d.set(vk.LATEST_ELEMENTS, np.zeros((len(rows), el.OUTPUTS)))
         self.status = d.set(vk.STATUS, np.zeros(vk.STATUS_SIZE))

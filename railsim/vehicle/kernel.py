@@ -46,7 +46,7 @@ from railsim.wheelrail.kernel import rotation_into
 # directory slots
 (SCALARS, REFERENCES, SLOT_INDEX, RIGID, WHEELSETS, TRACK_SLOTS, RAIL_TABLE, ELEMENTS, TABLES, AIR, WHEEL_RECORDS,
  OUTPUT_RECORDS, LATEST_WHEELS, LATEST_ELEMENTS, STATUS, COUNTERS, AIR_WORK, CIRCUIT, CIRCUIT_SPRINGS, CIRCUIT_OUT,
- FLEX_SHAPES, CONTACT_SCALARS, CONTACT) = range(23)
+ FLEX_SHAPES, WORK, WEIGHTS, CONTACT_SCALARS, CONTACT) = range(25)
 CONTACT_ARRAYS = (0, 1, 2, 3, 7, 8, 13, 14, 15, 16, 20, 21, 22, 28)  # ContactModel.packed entries that are arrays
 CONTACT_MATRICES = (14, 16, 20, 21, 22)
 SLOTS = CONTACT + len(CONTACT_ARRAYS)
@@ -88,48 +88,61 @@ def _contact_model(d):
             s[11], s[12], s[13], s[14], vector(d, c + 13))
 
 
+CONTACT_WORK = 62 + 2 * len(wr.DETAILS)  # WORK entries of _contact (its scratch vectors)
+
+
+def work_size(bodies: int, points: int, modes: int, springs: int) -> int:
+    """Length of the WORK scratch vector: _contact's, then _elements' (per body, per flexible point, the
+    modes, the circuit's springs), so that a stage allocates nothing."""
+    return CONTACT_WORK + 18 * bodies + 60 + 18 * points + modes + springs
+
+
 @njit(cache=True)
 def _contact(s, d, q, v, out, latest):
     """Contact forces of every wheelset (and on its track masses) into ``out``; details into latest[1:]."""
     references, slots = matrix(d, REFERENCES), int_vector(d, SLOT_INDEX)
     wheelsets, track_slots, table = int_vector(d, WHEELSETS), int_vector(d, TRACK_SLOTS), matrix(d, RAIL_TABLE)
-    n = wheelsets.shape[0]
-    rails, rates = np.zeros((n, 4)), np.zeros((n, 4))
-    indices, track_indices = np.empty(n, dtype=np.int64), np.full(n, -1, dtype=np.int64)
-    ws_references = np.empty((n, 3))
-    for k in range(n):
-        indices[k] = slots[wheelsets[k]]
-        if track_slots[k] >= 0:
-            track_indices[k] = slots[track_slots[k]]
-        for m in range(3):
-            ws_references[k, m] = references[wheelsets[k], m]
-    if table.shape[0] >= 4:
-        ahead, behind = np.zeros(4), np.zeros(4)
-        step, ideal, ramp = s[RAIL_STEP], s[IDEAL_UNTIL], s[RAMP]
-        for k in range(n):
-            j = indices[k]
-            x = ws_references[k, 0] + q[j]
-            rail_displacement(table, step, ideal, ramp, x, rails[k])
+    work = vector(d, WORK)
+    position, velocity, omega, heads, head_rates = work[0:3], work[3:6], work[6:9], work[9:13], work[13:17]
+    ahead, behind, force, torque, rail_forces = work[17:21], work[21:25], work[25:28], work[28:31], work[31:35]
+    rotation = work[35:44].reshape((3, 3))
+    width = len(wr.DETAILS)
+    contacts = work[44:62].reshape((2, 9))
+    details = work[62:62 + 2 * width].reshape((2, width))
+    model = _contact_model(d)
+    law = np.int64(s[LAW])
+    step, ideal, ramp = s[RAIL_STEP], s[IDEAL_UNTIL], s[RAMP]
+    for k in range(wheelsets.shape[0]):
+        j = slots[wheelsets[k]]
+        wr.wheelset_motion(references[wheelsets[k]], q, v, j, s[HEIGHT], s[NOMINAL_SPIN], position, rotation,
+                           velocity, omega)
+        heads[:] = 0.0
+        head_rates[:] = 0.0
+        if table.shape[0] >= 4:  # the irregularities at the wheelset, their rates by central differences
+            x = references[wheelsets[k], 0] + q[j]
+            rail_displacement(table, step, ideal, ramp, x, heads)
             rail_displacement(table, step, ideal, ramp, x + RATE_STEP, ahead)
             rail_displacement(table, step, ideal, ramp, x - RATE_STEP, behind)
             for m in range(4):
-                rates[k, m] = (ahead[m] - behind[m]) * v[j] / (2 * RATE_STEP)
-    forces, torques, rail_forces, details = wr.vehicle_forces(
-        _contact_model(d), s[SHEAR], s[FRICTION], np.int64(s[LAW]), s[HUNT_CROSSLEY], s[MINIMUM_SPEED], s[HEIGHT],
-        s[NOMINAL_SPIN], ws_references, q, v, indices, rails, rates, track_indices)
-    rotation = np.empty((3, 3))
-    for k in range(n):
-        j = indices[k]
-        rotation_into(q[j + 3], q[j + 4], q[j + 5], rotation)
-        el.add_wrench(out, j, rotation, forces[k], torques[k])
-        if track_indices[k] >= 0:
+                head_rates[m] = (ahead[m] - behind[m]) * v[j] / (2 * RATE_STEP)
+        track = slots[track_slots[k]] if track_slots[k] >= 0 else -1
+        if track >= 0:  # the rail heads ride on the track masses
             for m in range(4):
-                out[track_indices[k] + m] += rail_forces[k, m]
-    width = details.shape[2]
-    for k in range(n):
+                heads[m] += q[track + m]
+                head_rates[m] += v[track + m]
+        force[:] = 0.0
+        torque[:] = 0.0
+        rail_forces[:] = 0.0
+        details[:, :] = 0.0
+        wr.one_wheelset(model, s[SHEAR], s[FRICTION], law, s[HUNT_CROSSLEY], s[MINIMUM_SPEED], position, rotation,
+                        velocity, omega, heads, head_rates, force, torque, rail_forces, details, contacts)
+        el.add_wrench(out, j, rotation, force, torque)
+        if track >= 0:
+            for m in range(4):
+                out[track + m] += rail_forces[m]
         for side in range(2):
             for c in range(width):
-                latest[1 + (2 * k + side) * width + c] = details[k, side, c]
+                latest[1 + (2 * k + side) * width + c] = details[side, c]
 
 
 @njit(cache=True)
@@ -143,8 +156,34 @@ def _elements(t, s, d, q, v, out, latest, keep):
     references, slots, rigid = matrix(d, REFERENCES), int_vector(d, SLOT_INDEX), int_vector(d, RIGID)
     tables, air_parameters = matrix(d, TABLES), matrix(d, AIR)
     bodies = references.shape[0]
-    positions, velocities, omegas = np.zeros((bodies, 3)), np.zeros((bodies, 3)), np.zeros((bodies, 3))
-    rotations = np.zeros((bodies, 3, 3))
+    shapes, modes, flex_index = matrix(d, FLEX_SHAPES), np.int64(s[FLEX_MODES]), np.int64(s[FLEX_INDEX])
+    points = shapes.shape[0]
+    # scratch (WORK after _contact's part: work_size), so that a stage allocates nothing
+    scratch = vector(d, WORK)[CONTACT_WORK:]
+    positions = scratch[0:3 * bodies].reshape((bodies, 3))
+    velocities = scratch[3 * bodies:6 * bodies].reshape((bodies, 3))
+    omegas = scratch[6 * bodies:9 * bodies].reshape((bodies, 3))
+    rotations = scratch[9 * bodies:18 * bodies].reshape((bodies, 3, 3))
+    o = 18 * bodies
+    a0, a1 = scratch[o:o + 9].reshape((3, 3)), scratch[o + 9:o + 18].reshape((3, 3))
+    arm0, arm1, work = scratch[o + 18:o + 21], scratch[o + 21:o + 24], scratch[o + 24:o + 36].reshape((4, 3))
+    u, rate = scratch[o + 36:o + 42], scratch[o + 42:o + 48]
+    force, local = scratch[o + 48:o + 54], scratch[o + 54:o + 60]
+    o += 60
+    # a flexible carbody (vehicle/flexible.py): each attachment point's elastic displacement, velocity,
+    # rotation and angular velocity (carbody axes), once per stage; the forces on it, gathered per point
+    deformed = scratch[o:o + 12 * points].reshape((points, 4, 3))
+    point_forces = scratch[o + 12 * points:o + 15 * points].reshape((points, 3))
+    point_moments = scratch[o + 15 * points:o + 18 * points].reshape((points, 3))
+    modal = scratch[o + 18 * points:o + 18 * points + modes]
+    compressions = scratch[o + 18 * points + modes:]
+    positions[:, :] = 0.0
+    velocities[:, :] = 0.0
+    omegas[:, :] = 0.0
+    rotations[:, :, :] = 0.0
+    deformed[:, :, :] = 0.0
+    point_forces[:, :] = 0.0
+    point_moments[:, :] = 0.0
     for b in range(bodies):
         if rigid[b] == 0:
             continue
@@ -156,17 +195,8 @@ def _elements(t, s, d, q, v, out, latest, keep):
         r = rotations[b]
         for m in range(3):  # global angular velocity R w_local
             omegas[b, m] = r[m, 0] * v[j + 3] + r[m, 1] * v[j + 4] + r[m, 2] * v[j + 5]
-    a0, a1 = np.empty((3, 3)), np.empty((3, 3))
-    arm0, arm1, work = np.empty(3), np.empty(3), np.empty((4, 3))
-    u, rate, force, local = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
     state_base = np.int64(s[STATE_INDEX])
-    no_states = np.zeros(0)
-    # a flexible carbody (vehicle/flexible.py): each attachment point's elastic displacement, velocity,
-    # rotation and angular velocity (carbody axes), once per stage; the forces on it, gathered per point
-    shapes, modes, flex_index = matrix(d, FLEX_SHAPES), np.int64(s[FLEX_MODES]), np.int64(s[FLEX_INDEX])
-    points = shapes.shape[0]
-    deformed = np.zeros((points, 4, 3))
-    point_forces, point_moments = np.zeros((points, 3)), np.zeros((points, 3))
+    no_states = v[0:0]
     carbody = 0
     if flex_index >= 0:
         fx.deformation(shapes.reshape((points, modes, fx.SHAPE_SIZE)), q[flex_index:flex_index + modes],
@@ -176,7 +206,7 @@ def _elements(t, s, d, q, v, out, latest, keep):
     if circuit_springs.shape[0]:  # the circuit sets each air spring's static force and stiffnesses now
         air_parameters = matrix(d, AIR_WORK)
         _circuit(t, s, d, rows, circuit_springs, positions, rotations, velocities, omegas, v, out,
-                 matrix(d, AIR), air_parameters, a0, a1, arm0, arm1, u, rate, work, deformed, flex_index)
+                 matrix(d, AIR), air_parameters, a0, a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions)
     for e in range(count):
         row = rows[e]
         point = np.int64(row[el.FLEX_POINT])
@@ -203,7 +233,7 @@ def _elements(t, s, d, q, v, out, latest, keep):
                 latest[e, m] = force[m]
                 latest[e, 6 + m] = u[m]
     if flex_index >= 0:  # their virtual work on the modes
-        modal = np.zeros(modes)
+        modal[:] = 0.0
         fx.generalized_forces_world(rotations[carbody], shapes.reshape((points, modes, fx.SHAPE_SIZE)), point_forces,
                                     point_moments, modal)
         for k in range(modes):
@@ -212,12 +242,11 @@ def _elements(t, s, d, q, v, out, latest, keep):
 
 @njit(cache=True)
 def _circuit(t, s, d, rows, springs, positions, rotations, velocities, omegas, v, out, reference, work_table, a0,
-             a1, arm0, arm1, u, rate, work, deformed, flex_index):
+             a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions):
     """The pneumatic circuit (airspring/circuit.py): its state rates into the state node's entries of
     ``out``, and each air spring's current static force, K_ez, K_vz, air mass and orifice damping
     (the last two scale with the pressure) into ``work_table``, from the reference rows."""
     n = springs.shape[0]
-    compressions = np.empty(n)
     for k in range(n):
         row = rows[springs[k]]
         point = np.int64(row[el.FLEX_POINT])
@@ -363,6 +392,9 @@ def evaluate(t, q, v, out, d, record):
         j = int_vector(d, SLOT_INDEX)[hold]
         traction = speed_holder_force(v[j], v[j + 1], s[HOLD_SPEED], s[HOLD_DAMPING], out, j)
     latest_wheels[0] = traction
+    weights, slots = vector(d, WEIGHTS), int_vector(d, SLOT_INDEX)
+    for b in range(weights.shape[0]):  # gravity on the bodies (vertical force -m g at each body's node)
+        out[slots[b] + 2] += weights[b]
     if int_vector(d, WHEELSETS).shape[0]:
         _contact(s, d, q, v, out, latest_wheels)
     # the element outputs are kept where they are read: at the steps' instants, and off the solver's path

@@ -14,19 +14,21 @@ import math
 import numpy as np
 from numba import njit
 
-from railsim.wheelrail import creep
+from railsim.wheelrail import creep, laws
 
-LAW_CODES = {"kalker_she": 0, "linear": 1, "fastsim": 2, "polach": 3}
+LAW_CODES = laws.compiled_codes()  # name -> code of the creep laws compiled in creep_forces (laws.LAWS)
 # per wheel (both regions together unless the name says which)
 DETAILS = ("normal_force", "longitudinal_force", "lateral_force", "Y", "Q", "penetration", "flange_normal_force",
            "contact_angle", "contact_lateral_m", "xi", "eta", "spin")
 REGION_COLUMNS = ("normal_force", "offset", "angle", "radius", "a1", "b1", "c11", "c22", "c23")
-FASTSIM_STRIPS = 12  # strips x elements of FASTSIM in the running simulation (creep.fastsim's defaults are 40)
+FASTSIM_STRIPS = laws.FASTSIM_STRIPS  # strips x elements of FASTSIM in the running simulation
 
+# the compiled forms of laws.LAWS: numba twins of creep.py's functions, and the codes creep_forces branches on
 _saturate = njit(cache=True, inline="always")(creep.saturate)
 _fastsim = njit(cache=True)(creep.fastsim)
 _polach = njit(cache=True)(creep.polach)
 _linear = njit(cache=True, inline="always")(creep.linear_forces)
+_KALKER_SHE, _FASTSIM, _POLACH = (laws.LAWS[name].code for name in ("kalker_she", "fastsim", "polach"))
 
 
 @njit(cache=True, inline="always")
@@ -88,7 +90,7 @@ def _overlap(rail_y, rail_z, origin, inverse_step, wheel_z, u, height, roll, j):
 def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start, wheel_step, wheel_z,
                    wheel_curvature, wheel_offset, wheel_radius, split, rail_top_y, hertz_ratio, hertz, kalker_ratio,
                    kalker, modulus, shift_start, shift_step, strip_law, strip_curvature, minima, conicity,
-                   half_distance, cone_hertz_k, cone_a1, cone_b1, cone_kalker, u, height, roll):
+                   half_distance, cone_hertz_k, cone_a1, cone_b1, cone_kalker, u, height, roll, out=None):
     """Elastic contacts of one (left, or mirrored right) wheel: per region (tread, flange) REGION_COLUMNS.
 
     ``u``: the wheel's lateral shift relative to its rail, towards the field side; ``height``: the
@@ -98,8 +100,12 @@ def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start
 
     Overlapping strips are found by walking out from the local minima of the gap at the nearest
     row of shifts until the overlap ends; each strip's law is interpolated between the rows.
+    ``out``: (2, 9) to write the contacts into (the compiled vehicle kernel's scratch), or None for a new array.
     """
-    out = np.zeros((2, 9))
+    if out is None:
+        out = np.zeros((2, 9))
+    else:
+        out[:, :] = 0.0
     if conicity >= 0.0:  # the linear cone: one contact per wheel (ContactModel.conical)
         offset = half_distance - u
         gap = -conicity * u + height + offset * roll
@@ -188,22 +194,26 @@ def _interp3(grid, table, x):
 
 @njit(cache=True)
 def creep_forces(law, xi, eta, spin, a, b, normal_force, friction, shear_modulus, c11, c22, c23):
-    """(F_x, F_y) on the wheel by creep law ``law`` (LAW_CODES), as creep.py defines them."""
+    """(F_x, F_y) on the wheel by creep law ``law`` (LAW_CODES): the compiled forms of laws.LAWS' functions.
+
+    A law with a compiled form has its branch here (laws.py; tests/test_wheelrail_contact.py holds each
+    branch to the law's readable function); a code without one falls through to the linear law.
+    """
     coefficients = (c11, c22, c23, 0.0)
-    if law == 2:
+    if law == _FASTSIM:
         return _fastsim(xi, eta, spin, a, b, normal_force, friction, shear_modulus, coefficients, FASTSIM_STRIPS,
                         FASTSIM_STRIPS)
-    if law == 3:
+    if law == _POLACH:
         return _polach(xi, eta, spin, a, b, normal_force, friction, shear_modulus, coefficients)
     fx, fy, _ = _linear(xi, eta, spin, a, b, shear_modulus, coefficients)
-    if law == 0:
+    if law == _KALKER_SHE:
         return _saturate(fx, fy, normal_force, friction)
     return fx, fy
 
 
 @njit(cache=True)
 def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, position, rotation, velocity, omega,
-                 rails, rail_rates, force, torque, rail_forces, details):
+                 rails, rail_rates, force, torque, rail_forces, details, contacts=None):
     """Contact forces of both wheels of one wheelset, added to ``force``/``torque`` (track frame).
 
     ``model``: ContactModel.packed; ``position``: wheelset centre relative to the track centre line,
@@ -229,18 +239,18 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
         # rolling moves the wheel's lowest points sideways by r0 roll (profiles); the linear cone takes
         # the rolling-radius difference 2 conicity y as it is defined, without that coupling
         u = side * (position[1] + (wheel_radius * roll if conicity < 0.0 else 0.0) - lateral)
-        contacts, deepest = wheel_contacts(
+        found, deepest = wheel_contacts(
             rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start, wheel_step, wheel_z, wheel_curvature,
             wheel_offset, wheel_radius, split, rail_top_y, hertz_ratio, hertz, kalker_ratio, kalker, modulus,
             shift_start, shift_step, strip_law, strip_curvature, minima, conicity, half_distance, cone_hertz_k,
-            cone_a1, cone_b1, cone_kalker, u, position[2] - vertical, side * roll)
+            cone_a1, cone_b1, cone_kalker, u, position[2] - vertical, side * roll, contacts)
         wheel_y = wheel_z_total = fx_total = fy_total = n_total = 0.0
         largest = -1.0
         for r in range(2):
-            n_el = contacts[r, 0]
+            n_el = found[r, 0]
             if n_el <= 0.0:
                 continue
-            e, delta, radius = contacts[r, 1], contacts[r, 2], contacts[r, 3]
+            e, delta, radius = found[r, 1], found[r, 2], found[r, 3]
             sd, cd = math.sin(delta), math.cos(delta)
             ny, nz = -side * sd, cd  # normal from the rail into the wheel
             ly, lz = cd, side * sd  # lateral direction in the contact plane
@@ -255,8 +265,8 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
             spin = (wy * ny + wz * nz) / speed
             if n_force > 0.0:
                 cube = n_force ** (1.0 / 3.0)
-                fx, fy = creep_forces(law, xi, eta, spin, contacts[r, 4] * cube, contacts[r, 5] * cube, n_force,
-                                      friction, shear, contacts[r, 6], contacts[r, 7], contacts[r, 8])
+                fx, fy = creep_forces(law, xi, eta, spin, found[r, 4] * cube, found[r, 5] * cube, n_force,
+                                      friction, shear, found[r, 6], found[r, 7], found[r, 8])
             cy, cz = fy * ly + n_force * ny, fy * lz + n_force * nz
             force[0] += fx
             force[1] += cy
@@ -279,6 +289,22 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
                 details[s, 9], details[s, 10], details[s, 11] = xi, eta, spin
         details[s, 0], details[s, 1], details[s, 2] = n_total, fx_total, fy_total
         details[s, 3], details[s, 4], details[s, 5] = wheel_y, wheel_z_total, deepest
+
+
+@njit(cache=True, inline="always")
+def wheelset_motion(reference, q, v, j, height, nominal_spin, position, rotation, velocity, omega):
+    """A wheelset's pose and motion from the ODE2 coordinates ``q``, velocities ``v`` of its rotation-vector
+    Lie-group node at index j (displacement, rotation vector; velocity, local angular velocity):
+    ``position`` relative to the nominal height, ``rotation``, ``velocity`` and the global angular velocity
+    ``omega`` with the nominal spin about the axle, as one_wheelset takes them."""
+    rotation_into(q[j + 3], q[j + 4], q[j + 5], rotation)
+    for m in range(3):
+        position[m] = reference[m] + q[j + m]
+        velocity[m] = v[j + m]
+    for m in range(3):  # global angular velocity R w_local, plus the nominal spin about the axle
+        omega[m] = rotation[m, 0] * v[j + 3] + rotation[m, 1] * v[j + 4] + rotation[m, 2] * v[j + 5]
+        omega[m] += nominal_spin * rotation[m, 1]
+    position[2] -= height
 
 
 @njit(cache=True)
@@ -308,14 +334,7 @@ def vehicle_forces(model, shear, friction, law, hunt_crossley, minimum_speed, he
     head_rates = np.zeros(4)
     for k in range(n):
         j = indices[k]
-        rotation_into(q[j + 3], q[j + 4], q[j + 5], rotation)
-        for m in range(3):
-            position[m] = reference[k, m] + q[j + m]
-            velocity[m] = v[j + m]
-        for m in range(3):  # global angular velocity R w_local, plus the nominal spin about the axle
-            omega[m] = rotation[m, 0] * v[j + 3] + rotation[m, 1] * v[j + 4] + rotation[m, 2] * v[j + 5]
-            omega[m] += nominal_spin * rotation[m, 1]
-        position[2] -= height
+        wheelset_motion(reference[k], q, v, j, height, nominal_spin, position, rotation, velocity, omega)
         for m in range(4):
             heads[m], head_rates[m] = rails[k, m], rail_rates[k, m]
         t = track_indices[k]
