@@ -29,10 +29,11 @@ def child(kind: str, duration: float) -> None:
     import exudyn as exu
 
     from railsim import simulation
-    from railsim.config import load_variants
+    from railsim.config import build, load_variants
     from railsim.exudyn_settings import solver_settings
     from railsim.jobs.run import run_scenario
     from railsim.vehicle.assembly import build_vehicle
+    from railsim.vehicle.parameters import LinearSecondary, VerticalDamper
     from railsim.wheelrail.forces import ContactParameters
 
     spec = ROOT / "examples" / "irico_dmu_tangent_fra5.yaml"
@@ -46,20 +47,21 @@ def child(kind: str, duration: float) -> None:
     else:
         (variant,) = load_variants(spec)
         scenario = variant.spec.scenario
-        params = simulation.vehicle_parameters(scenario.vehicle)
+        params = build.vehicle_parameters(scenario.vehicle)
         from dataclasses import replace
 
         # built-in stand-ins of the same topology: linear secondary springs for the air springs, linear
         # dampers (built-in damping) for the vertical dampers' curves and end bushes, no bump stop
         vertical = params.vertical_damper
         params = replace(params, air_spring=None, bump_stop=None,
-                         linear_secondary=((154e3, 154e3, 812e3), (1e3, 1e3, 20e3), 5e3),
-                         vertical_damper=(30e3, None, vertical[2], None) if vertical else None)
-        contact = simulation.contact_model(scenario.vehicle)
+                         linear_secondary=LinearSecondary((154e3, 154e3, 812e3), (1e3, 1e3, 20e3), 5e3),
+                         vertical_damper=(VerticalDamper(30e3, None, vertical.lateral_semi_spacing) if vertical
+                                          else None))
+        contact = build.contact_model(scenario.vehicle)
         track = scenario.track.structure.lumped()
         model = build_vehicle(params, contact, ContactParameters(), scenario.speed, None, True, 1.0, 20.0,
                               builtin_contact=(5e6, 2.4e9, 2e5), track=track, compiled=False)
-        step = simulation.step_choice(scenario, simulation.vehicle_parameters(scenario.vehicle), contact,
+        step = simulation.step_choice(scenario, build.vehicle_parameters(scenario.vehicle), contact,
                                       ContactParameters(), track)["step_s"]
         mbs = model.mbs
         mbs.Assemble()

@@ -47,6 +47,9 @@ class LinearSystem:
     n1: int
     labels: list  # per ODE2 coordinate: (body name, dof index)
     residual: float  # largest |F| at the linearisation point, N (static equilibrium: ~0)
+    flex_kinds: list | None = None  # a flexible carbody: which flexible mode each modal coordinate is
+    # the car's bogies front to back, each (bogie name, its wheelsets' names); None: the two-bogie car's
+    bogie_groups: list | None = None
 
     @functools.cached_property
     def eigen(self):
@@ -107,7 +110,7 @@ def linearise(mbs, labels: list, invalidate=(), step: float = 1e-7, settle: bool
     settings = solver_settings(1.0, 1000, 1.0)
     settings.timeIntegration.solverType = exu.DynamicSolverType.RK44
     solver = exu.MainSolverExplicit()
-    solver.InitializeSolver(mbs, settings)
+    solver.InitializeSolver(mbs, settings)  # type: ignore[call-arg, misc]  # Exudyn's stub omits self
     data, current = mbs.systemData, exu.ConfigurationType.Current
     q0 = np.array(data.GetODE2Coordinates(current))
     v0 = np.array(data.GetODE2Coordinates_t(current))
@@ -153,7 +156,7 @@ def linearise(mbs, labels: list, invalidate=(), step: float = 1e-7, settle: bool
     residual = float(np.max(np.abs(rates(x)[:n2]), initial=0.0))
     jac = jacobian(x)
     solver.ComputeMassMatrix(mbs)
-    mass = np.array(solver.GetSystemMassMatrix())
+    mass = np.array(solver.GetSystemMassMatrix())  # type: ignore[misc]  # Exudyn's stub omits self
     inverse = np.linalg.inv(mass)
     n = 2 * n2 + n1
     matrix = np.zeros((n, n))
@@ -197,7 +200,7 @@ def real_eigenvalues(system: LinearSystem) -> np.ndarray:
 def energies(mode: Mode, system: LinearSystem) -> dict:
     """Modal kinetic energy per (body, dof): M_ii |phi_i|^2 (the mass matrix is block diagonal here)."""
     weights = np.real(np.diag(system.mass)) * np.abs(mode.shape) ** 2
-    table = {}
+    table: dict = {}
     for (body, dof), weight in zip(system.labels, weights):
         table[(body, dof)] = table.get((body, dof), 0.0) + float(weight)
     return table
@@ -206,7 +209,7 @@ def energies(mode: Mode, system: LinearSystem) -> dict:
 def participation(mode: Mode, system: LinearSystem) -> dict:
     table = energies(mode, system)
     total = sum(table.values()) or 1.0
-    shares = {}
+    shares: dict = {}
     for (body, _), value in table.items():
         shares[body] = shares.get(body, 0.0) + value / total
     return shares
@@ -225,11 +228,14 @@ def _coordinate(mode: Mode, system: LinearSystem, body: str, dof: int) -> comple
 def vehicle_name(mode: Mode, system: LinearSystem) -> str:
     """Carbody bounce/pitch/yaw/roll/lower or upper sway, bogie bounce/pitch/yaw/roll/lateral, hunting.
 
-    The dominant group (carbody, or a bogie frame with its two wheelsets) by modal kinetic energy,
-    then its dominant motion. Carbody lateral and roll combine into sway: lower sway when the roll
-    centre (the point without lateral motion) lies below the centre of gravity, upper above it.
-    A bogie-group lateral or yaw mode in which the wheelsets carry most of the energy is hunting.
-    Both bogies in a mode with comparable shares: in phase / anti-phase from their frames' motion.
+    The dominant group (carbody, or a bogie frame with its own wheelsets: ``system.bogie_groups``)
+    by modal kinetic energy, then its dominant motion. Carbody lateral and roll combine into sway:
+    lower sway when the roll centre (the point without lateral motion) lies below the centre of
+    gravity, upper above it. A bogie-group lateral or yaw mode in which the wheelsets carry most of
+    the energy is hunting. Two bogies: both in a mode with comparable shares are in phase or
+    anti-phase from their frames' motion ("bogie bounce (in phase)"), else "(front)" or "(rear)".
+    More bogies: the dominant bogie by name ("bogie3 bounce"), with the others that share the mode
+    and their phase to it ("bogie1 pitch (bogie3 anti-phase)").
     """
     table = energies(mode, system)
     total = sum(table.values())
@@ -237,25 +243,25 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
     if total > 0 and sum(elastic.values()) > 0.5 * total:  # a mode of the flexible carbody (vehicle/flexible.py)
         from railsim.vehicle.flexible import KIND_NAMES
 
-        names = getattr(system, "flex_kinds", None)
-        dof = max(elastic, key=elastic.get)
+        names = system.flex_kinds
+        dof = max(elastic, key=lambda k: elastic[k])
         return f"carbody {KIND_NAMES[names[dof]] if names is not None else dof}".replace("_", " ")
-    groups = {"carbody": {}, "bogie1": {}, "bogie2": {}}
+    bogie_groups = system.bogie_groups or [("bogie1", ("wheelset1", "wheelset2")),
+                                           ("bogie2", ("wheelset3", "wheelset4"))]
+    group_of = {"carbody": "carbody"}
+    for bogie, its_wheelsets in bogie_groups:
+        group_of.update({bogie: bogie, **{w: bogie for w in its_wheelsets}})
+    groups: dict[str, dict] = {"carbody": {}, **{bogie: {} for bogie, _ in bogie_groups}}
     for (body, dof), value in table.items():
-        if body == "carbody":
-            group = "carbody"
-        elif body in ("bogie1", "wheelset1", "wheelset2"):
-            group = "bogie1"
-        elif body in ("bogie2", "wheelset3", "wheelset4"):
-            group = "bogie2"
-        else:
+        if body not in group_of:
             continue
+        group = group_of[body]
         groups[group][dof] = groups[group].get(dof, 0.0) + value
     sums = {g: sum(d.values()) for g, d in groups.items()}
     if total <= 0 or max(sums.values()) < 0.2 * total:
         return "air spring internal"
-    group = max(sums, key=sums.get)
-    dof = max(groups[group], key=groups[group].get)
+    group = max(sums, key=lambda g: sums[g])
+    dof = max(groups[group], key=lambda k: groups[group][k])
     if group == "carbody":
         if dof in (1, 3):
             lateral, roll = _coordinate(mode, system, "carbody", 1), _coordinate(mode, system, "carbody", 3)
@@ -266,7 +272,7 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
                 return "carbody roll"
             return "carbody lower sway" if centre < 0 else "carbody upper sway"
         return "carbody " + {0: "longitudinal", 2: "bounce", 4: "pitch", 5: "yaw"}[dof]
-    wheelsets = ("wheelset1", "wheelset2") if group == "bogie1" else ("wheelset3", "wheelset4")
+    wheelsets = dict(bogie_groups)[group]
     motion = {0: "longitudinal", 1: "lateral", 2: "bounce", 3: "roll", 4: "pitch", 5: "yaw"}[dof]
     if dof in (1, 5):
         wheelset_share = sum(table.get((w, d), 0.0) for w in wheelsets for d in (1, 5))
@@ -277,14 +283,23 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
             motion = "hunting"
     if dof in (0, 4) and sum(table.get((w, d), 0.0) for w in wheelsets for d in (0, 4)) > 0.8 * sums[group]:
         return "wheelset " + ("longitudinal" if dof == 0 else "spin")
-    other = "bogie2" if group == "bogie1" else "bogie1"
+    if len(bogie_groups) != 2:
+        a = _coordinate(mode, system, group, dof)
+        sharing = []
+        for other, _ in bogie_groups:
+            b = _coordinate(mode, system, other, dof)
+            if other != group and sums[other] > 0.3 * sums[group] and abs(a) > 1e-9 and abs(b) > 1e-9:
+                sharing.append(f"{other} {'in phase' if (a * np.conj(b)).real > 0 else 'anti-phase'}")
+        return f"{group} {motion}" + (f" ({', '.join(sharing)})" if sharing else "")
+    (first, _), (second, _) = bogie_groups
+    other = second if group == first else first
     if sums[other] > 0.3 * sums[group]:
-        a = _coordinate(mode, system, "bogie1", dof)
-        b = _coordinate(mode, system, "bogie2", dof)
+        a = _coordinate(mode, system, first, dof)
+        b = _coordinate(mode, system, second, dof)
         if abs(a) > 1e-9 and abs(b) > 1e-9:
             phase = "in phase" if (a * np.conj(b)).real > 0 else "anti-phase"
             return f"bogie {motion} ({phase})"
-    return f"bogie {motion} ({'front' if group == 'bogie1' else 'rear'})"
+    return f"bogie {motion} ({'front' if group == first else 'rear'})"
 
 
 # --- the vehicle -------------------------------------------------------------------------------------
@@ -304,20 +319,29 @@ def linear_vehicle(spec, speed: float, how: Linearisation = Linearisation()):
     Conical wheels of the vehicle's conicity (contact.model: conical) or the equivalent conicity
     of its profile pair at ``how.conicity_amplitude``; Kalker's linear creep; linearised air springs.
     """
-    from railsim import simulation
+    from railsim.config import build
     from railsim.vehicle.assembly import build_vehicle
 
-    params = simulation.vehicle_parameters(spec)
+    params = build.vehicle_parameters(spec)
     if params.air_spring is not None:
         params = replace(params, air_spring=equivalent_linear(params.air_spring, how.airspring_amplitude,
                                                               how.airspring_frequency))
     if spec.contact.model == "conical":
         conicity = spec.contact.conicity
     else:
-        conicity = float(equivalent_conicity(simulation.contact_table_of(spec), [how.conicity_amplitude])[0])
-    cone = simulation.profile_contact_model(spec).conical(conicity, params.wheel_radius)
-    model = build_vehicle(params, cone, simulation.contact_parameters(spec, "linear"), speed, None, True, spin=False)
+        conicity = float(equivalent_conicity(build.contact_table_of(spec), [how.conicity_amplitude])[0])
+    cone = build.profile_contact_model(spec).conical(conicity, params.wheel_radius)
+    model = build_vehicle(params, cone, build.contact_parameters(spec, "linear"), speed, None, True, spin=False)
     return model, conicity
+
+
+def bogie_groups(model) -> list:
+    """(bogie name, its wheelsets' names) of each bogie of an assembled car, front to back (for vehicle_name)."""
+    groups, number = [], 0
+    for i, axles in enumerate(model.parameters.running_gear.axles):
+        groups.append((f"bogie{i + 1}", tuple(f"wheelset{number + k + 1}" for k in range(len(axles)))))
+        number += len(axles)
+    return groups
 
 
 def vehicle_labels(model) -> list:
@@ -337,6 +361,7 @@ def vehicle_modes(spec, speed: float, how: Linearisation = Linearisation(), max_
                        first_order=model.compiled.first_order_coordinates() if model.compiled is not None else ())
     if model.parameters.flexible is not None:  # which flexible mode each modal coordinate is
         system.flex_kinds = [mode.kind for mode in model.parameters.flexible.modes]
+    system.bogie_groups = bogie_groups(model)
     return eigenmodes(system, max_frequency, vehicle_name), system, conicity
 
 
@@ -375,11 +400,11 @@ def lateral_response(spec, speed: float, offset: float = 0.002, duration: float 
     """
     from tqdm import tqdm
 
-    from railsim import simulation
+    from railsim.config import build
     from railsim.vehicle.assembly import build_vehicle
 
-    params = simulation.vehicle_parameters(spec)
-    model = build_vehicle(params, simulation.contact_model(spec), simulation.contact_parameters(spec), speed,
+    params = build.vehicle_parameters(spec)
+    model = build_vehicle(params, build.contact_model(spec), build.contact_parameters(spec), speed,
                           None, True, spin=spin)
     mbs = model.mbs
     store = dict(storeInternal=True, writeToFile=False)
@@ -435,5 +460,5 @@ def envelope_growth(time, signal, period: float = 1.0) -> float:
 
 
 __all__ = ["LinearSystem", "Mode", "Linearisation", "linearise", "eigenmodes", "real_eigenvalues", "body_labels",
-           "vehicle_name", "generic_name", "linear_vehicle", "vehicle_labels", "vehicle_modes", "least_damped",
-           "critical_speed", "lateral_response", "envelope_growth"]
+           "vehicle_name", "generic_name", "linear_vehicle", "bogie_groups", "vehicle_labels", "vehicle_modes",
+           "least_damped", "critical_speed", "lateral_response", "envelope_growth"]

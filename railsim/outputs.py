@@ -5,8 +5,11 @@
   closest channel names. ``model_channels`` lists the channels a model can record, known before the
   solve.
 * The folder rule: a command run again into a used ``-o`` folder removes the files that command
-  writes (``COMMAND_OUTPUTS``, nothing else) and says so in one log line. It does so at its first
-  write, so bad input, which stops before anything is written, leaves the folder as it was.
+  writes (``COMMAND_OUTPUTS``, and the older names of its summary in ``LEGACY_OUTPUTS``; nothing else)
+  and says so in one log line. It does so at its first write, so bad input, which stops before
+  anything is written, leaves the folder as it was. Every command's summary is ``summary.json``
+  (``SUMMARY_NAME``), so a folder holds one command's results: a folder whose summary.json is
+  another command's is refused before anything is written (``check_summary_owner``).
 * ``stop_kind``: what stopped a run early, in one word (divergence, derailment, ...).
 
 Must not import Exudyn (the model is only read through its attributes).
@@ -46,45 +49,23 @@ class ChannelPatternError(InputError):
         return ChannelPatternError(self.pattern, self.closest, where)
 
 
-def model_channels(model, wheel_channels: dict) -> list[str]:
-    """The channel names a run of ``model`` can record (railsim.simulation._channels names them so).
+def model_channels(model) -> list[str]:
+    """The channel names a run of ``model`` can record (railsim.channels: the catalogue the run's
+    extraction writes by)."""
+    from railsim import channels as catalogue
 
-    ``wheel_channels``: simulation.WHEEL_CHANNELS (kernel column -> (label, unit)). A few channels exist
-    only for some models (an air spring's air-mass state, the traction force); they are listed whenever
-    the model has the element, so a pattern asking for them is not refused.
-    """
-    names = ["time_s"]
-    for point, _ in getattr(model, "comfort_points", []):
-        names += [f"floor_{point}_a{axis}_mps2" for axis in "xyz"]
-    bodies = ([("carbody", model.carbody)] + [(f"bogie{i + 1}", b) for i, b in enumerate(model.bogies)]
-              + [(f"wheelset{k + 1}", w) for k, w in enumerate(model.wheelsets)])
-    for body, _ in bodies:
-        for motion in ("lateral_rel_m", "vertical_rel_m", "roll_rel_rad", "pitch_rel_rad", "yaw_rel_rad"):
-            if not (body.startswith("wheelset") and motion.startswith("pitch")):
-                names.append(f"{body}_{motion}")
-    names += ["carbody_speed_mps", "track_arc_length_m", "traction_force_n"]
+    bodies = (["carbody"] + [f"bogie{i + 1}" for i in range(len(model.bogies))]
+              + [f"wheelset{k + 1}" for k in range(len(model.wheelsets))])
     elements, air_elements = [], 0
-    for element in getattr(model, "suspension", []):  # Element objects (or older (name, item, axes) tuples)
-        if isinstance(element, tuple):
-            elements.append((element[0], element[2]))
-        elif getattr(element, "air", None) is not None:  # an air spring: its channels are air_spring<k>_*
+    for element in getattr(model, "suspension", []):
+        if getattr(element, "air", None) is not None:  # an air spring: its channels are air_spring<k>_*
             air_elements += 1
         else:
             elements.append((element.name, element.axes))
     springs = max(len(getattr(model, "air_springs", [])), air_elements)
     circuit = getattr(getattr(model, "parameters", None), "circuit", None) is not None
-    for j in range(springs):
-        names += [f"air_spring{j + 1}_{key}" for key in ("force_z_n", "compression_z_m", "deflection_y_m", "z2_z_m",
-                                                         "air_mass_displacement_m")]
-        if circuit:  # a pneumatic circuit's air mass and pressure (simulation.air_circuit_channels)
-            names += [f"air_spring{j + 1}_air_mass_kg", f"air_spring{j + 1}_static_gauge_pressure_pa"]
-    for name, axes in elements:
-        for kind, unit in (("force", "n"), ("displacement", "m")):
-            names += [f"{name}_{kind}_{'xyz'[b]}_{unit}" for b, _ in axes]
-    for k in range(len(model.wheelsets)):
-        for side in ("left", "right"):
-            names += [f"wheelset{k + 1}_{side}_{label}" for label, _ in wheel_channels.values()]
-    return list(dict.fromkeys(names))
+    return catalogue.names_for([point for point, _ in getattr(model, "comfort_points", [])], bodies, springs, circuit,
+                               elements, len(model.wheelsets))
 
 
 def closest_channels(pattern: str, names, count: int = 3) -> list[str]:
@@ -109,9 +90,9 @@ def unmatched_patterns(patterns, names) -> list[str]:
     return [pattern for pattern in patterns if not any(fnmatch.fnmatchcase(name, pattern) for name in names)]
 
 
-def check_channel_patterns(patterns, model, wheel_channels: dict) -> None:
+def check_channel_patterns(patterns, model) -> None:
     """Raise ChannelPatternError for the first pattern that matches no channel ``model`` can record."""
-    names = model_channels(model, wheel_channels)
+    names = model_channels(model)
     for pattern in unmatched_patterns(patterns, names):
         raise ChannelPatternError(pattern, closest_channels(pattern, names))
 
@@ -162,43 +143,97 @@ STOP_ADVICE = {
 
 # ------------------------------------------------------------------ output folders
 
+# Every command's machine-readable summary, at the top of its results folder (railsim modes: in each variant's
+# folder as well). One name for all, so a folder holds the summary of one command: see check_summary_owner.
+SUMMARY_NAME = "summary.json"
+
 # The files each command writes into its -o folder (glob patterns, relative to the folder). On a re-run
 # into the same folder these, and only these, are removed first. The run's list is the one
 # railsim.jobs.compare clears in a case folder as well.
 _LOG = ("{command}.log",)
 COMMAND_OUTPUTS = {
-    "run": ("summary.json", "timeseries.h5", "scenario.resolved.yaml", "report.html", "floor_accelerations_*.csv",
+    "run": (SUMMARY_NAME, "timeseries.h5", "scenario.resolved.yaml", "report.html", "floor_accelerations_*.csv",
             "floor_accelerations.png", "floor_psd.png", "air_springs.png", "wheelsets.png"),
-    "compare": ("comparison.csv", "comparison.html", "study.json", "comparison_psd.png", "comparison_indices.png",
+    "compare": (SUMMARY_NAME, "comparison.csv", "comparison.html", "comparison_psd.png", "comparison_indices.png",
                 "comparison_air_springs.png"),
-    "rig": ("rig.csv", "rig.png", "hysteresis.png", "hysteresis.csv", "rig_summary.json", "spec.resolved.yaml",
+    "rig": ("rig.csv", "rig.png", "hysteresis.png", "hysteresis.csv", SUMMARY_NAME, "spec.resolved.yaml",
             "rig_report.html"),
-    "fit": ("fit_summary.json", "fitted_air_spring.yaml", "fit.csv", "fit.png", "spec.resolved.yaml",
-            "fit_report.html"),
-    "track": ("irregularities.csv", "track.png", "psd.png", "d1_windows.png", "track_summary.json",
-              "track.resolved.yaml", "track_report.html"),
-    "contact": ("contact_table.csv", "conicity.csv", "contact_summary.json", "profiles.png",
-                "delta_r_and_contact_angles.png", "conicity.png", "contact_report.html"),
-    "comfort": ("comfort.json", "weighted_rms*.png", "continuous_comfort*.png", "psd*.png", "comfort_report.html"),
-    "modes": ("modes.json", "modes.csv", "mode_[0-9][0-9]_*.png", "modes_report.html",
-              "*/modes.json", "*/modes.csv", "*/mode_[0-9][0-9]_*.png"),
-    "stability": ("stability.json", "root_locus.png", "root_locus_plane.png", "speed_ramp.png",
-                  "stability_report.html"),
+    "fit": (SUMMARY_NAME, "fitted_air_spring.yaml", "fit.csv", "fit.png", "spec.resolved.yaml", "fit_report.html"),
+    "track": ("irregularities.csv", "track.png", "psd.png", "d1_windows.png", SUMMARY_NAME, "track.resolved.yaml",
+              "track_report.html"),
+    "contact": ("contact_table.csv", "conicity.csv", SUMMARY_NAME, "profiles.png", "delta_r_and_contact_angles.png",
+                "conicity.png", "contact_report.html"),
+    "comfort": (SUMMARY_NAME, "weighted_rms*.png", "continuous_comfort*.png", "psd*.png", "comfort_report.html"),
+    "modes": (SUMMARY_NAME, "modes.csv", "mode_[0-9][0-9]_*.png", "modes_report.html",
+              f"*/{SUMMARY_NAME}", "*/modes.csv", "*/mode_[0-9][0-9]_*.png"),
+    "stability": (SUMMARY_NAME, "root_locus.png", "root_locus_plane.png", "speed_ramp.png", "stability_report.html"),
+}
+# The summaries' names of earlier releases (rig_summary.json, ...): still the command's own files, so that a re-run
+# into a folder of an earlier release removes the old summary instead of leaving it stale beside the new one.
+LEGACY_OUTPUTS = {
+    "compare": ("study.json",),
+    "rig": ("rig_summary.json",),
+    "fit": ("fit_summary.json",),
+    "track": ("track_summary.json",),
+    "contact": ("contact_summary.json",),
+    "comfort": ("comfort.json",),
+    "modes": ("modes.json", "*/modes.json"),
+    "stability": ("stability.json",),
 }
 
 
 def patterns_of(command: str) -> tuple[str, ...]:
-    return COMMAND_OUTPUTS.get(command, ()) + tuple(p.format(command=command) for p in _LOG)
+    return (COMMAND_OUTPUTS.get(command, ()) + LEGACY_OUTPUTS.get(command, ())
+            + tuple(p.format(command=command) for p in _LOG))
+
+
+def _base_name(name: str) -> str:
+    """A file name, or the name an atomic writer's temporary (``.<name>.<hex>.tmp``) stands for."""
+    if name.startswith(".") and name.endswith(".tmp") and name.count(".") >= 3:
+        return name[1:].rsplit(".", 2)[0]
+    return name
 
 
 def written_by(command: str, relative: str) -> bool:
     """Whether ``relative`` (a path inside the folder, with /) is a file ``command`` writes, or one of the
     atomic writer's temporaries of such a file (``.<name>.<hex>.tmp``, left by a killed process)."""
     head, _, name = relative.rpartition("/")
-    if name.startswith(".") and name.endswith(".tmp") and name.count(".") >= 3:
-        name = name[1:].rsplit(".", 2)[0]
+    name = _base_name(name)
     relative = f"{head}/{name}" if head else name
     return any(fnmatch.fnmatchcase(relative, pattern) for pattern in patterns_of(command))
+
+
+def _own_marks(command: str) -> list[str]:
+    """The files at the top of a folder that only ``command`` writes (no wildcard, no other command's name)."""
+    return [pattern for pattern in patterns_of(command)
+            if pattern != SUMMARY_NAME and "/" not in pattern and not any(c in pattern for c in "*?[")
+            and not any(written_by(other, pattern) for other in COMMAND_OUTPUTS if other != command)]
+
+
+def summary_owners(folder) -> set[str]:
+    """The commands that may have written ``folder``'s summary.json: those whose own files are beside it,
+    less those whose summary of an earlier release is there (they wrote that one, not summary.json)."""
+    folder = Path(folder)
+    return {command for command in COMMAND_OUTPUTS
+            if any((folder / mark).is_file() for mark in _own_marks(command))
+            and not any((folder / name).is_file() for name in LEGACY_OUTPUTS.get(command, ()) if "/" not in name)}
+
+
+def check_summary_owner(folder, command: str) -> None:
+    """Refuse (InputError) a folder whose summary.json is another command's: writing there would replace it.
+
+    ``railsim comfort RUN -o RUN`` is the usual case; a summary.json alone, or beside ``command``'s own
+    files, is taken as ``command``'s.
+    """
+    folder = Path(folder)
+    if not (folder / SUMMARY_NAME).is_file():
+        return
+    owners = summary_owners(folder)
+    if owners and command not in owners:
+        other = sorted(owners)[0]
+        raise InputError(f"{folder}/: its {SUMMARY_NAME} is the summary of `railsim {other}`, which "
+                         f"`railsim {command}` would replace; write the results of `railsim {command}` into another "
+                         f"folder (e.g. -o {folder / command})")
 
 
 def old_outputs(folder, command: str) -> list[Path]:
@@ -211,9 +246,14 @@ def old_outputs(folder, command: str) -> list[Path]:
         if item.is_file() and written_by(command, item.name):
             found.append(item)
         elif item.is_dir() and not item.is_symlink():
+            inner: list[Path] = []
             with contextlib.suppress(OSError):
-                found += [inner for inner in sorted(item.iterdir())
-                          if inner.is_file() and written_by(command, f"{item.name}/{inner.name}")]
+                inner = [path for path in sorted(item.iterdir())
+                         if path.is_file() and written_by(command, f"{item.name}/{path.name}")]
+            # a summary.json alone is not the command's (a study's case folder, another run's folder): only
+            # beside another of its files there (railsim modes: a variant's modes.csv)
+            if any(_base_name(path.name) != SUMMARY_NAME for path in inner):
+                found += inner
     return found
 
 
@@ -240,11 +280,13 @@ def clear_old_outputs(folder, command: str) -> list[Path]:
 def output_folder(folder, command: str):
     """Within the block, the first file written into ``folder`` first clears ``command``'s old outputs.
 
-    Yields a dict whose "written" becomes True once anything was written there.
+    Yields a dict whose "written" becomes True once anything was written there. A folder whose summary.json
+    is another command's is refused first (:func:`check_summary_owner`, InputError).
     """
     from railsim import results
 
     folder = Path(folder)
+    check_summary_owner(folder, command)
     state = {"written": False, "removed": []}
 
     def first_write():

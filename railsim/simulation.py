@@ -5,14 +5,13 @@ Drives railsim.vehicle; reads input through railsim.config; writes through rails
 
 from __future__ import annotations
 
-import dataclasses
 import fnmatch
-import functools
 import logging
 import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import exudyn as exu
 import exudyn.itemInterface as ii
@@ -20,128 +19,47 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from railsim import _native as native
+from railsim import channels as catalogue
 from railsim import comfort, interrupt, results, safety
-from railsim.airspring.parameters import LOAD_TOLERANCE
+from railsim.channels import put
 from railsim.config import load_variants, to_plain
+from railsim.config.build import (
+    build_geometry,
+    build_irregularities,
+    contact_model,
+    contact_parameters,
+    rails_function,
+    vehicle_parameters,
+)
 from railsim.config.schema import ScenarioInput
-from railsim.config.tracks import build_geometry, build_irregularities
 from railsim.exudyn_settings import solver_settings
 from railsim.track.geometry import TrackFrames
-from railsim.track.rails import RailPositions
 from railsim.vehicle import elements as el
 from railsim.vehicle import kernel as vk
 from railsim.vehicle import stepping
-from railsim.vehicle.assembly import GRAVITY, Body, VehicleParameters, build_vehicle
+from railsim.vehicle.assembly import build_vehicle
 from railsim.vehicle.compiled import stop_message as compiled_stop_message
 from railsim.vehicle.kernel import speed_holder_force
-from railsim.wheelrail import Layout, WheelsetOnTrack, contact_table, load
+from railsim.vehicle.parameters import GRAVITY, VehicleParameters
 from railsim.wheelrail.elastic import ContactModel
-from railsim.wheelrail.elastic import contact_model as _strip_model
 from railsim.wheelrail.forces import ContactParameters
 from railsim.wheelrail.kernel import DETAILS
 from railsim.wheelrail.kernel import rotation_matrices as _rotation_matrices
 
 _OVT = exu.OutputVariableType
 Y_OVER_Q_DERAILMENT = 1.2  # sustained over 2 m: flange climbing
-# per wheel: the kernel's DETAILS column -> (channel label, unit)
-WHEEL_CHANNELS = {"Y": ("Y_n", "N"), "Q": ("Q_n", "N"), "normal_force": ("normal_force_n", "N"),
-                  "longitudinal_force": ("longitudinal_creep_force_n", "N"),
-                  "lateral_force": ("lateral_creep_force_n", "N"),
-                  "flange_normal_force": ("flange_normal_force_n", "N"), "contact_angle": ("contact_angle_rad", "rad"),
-                  "contact_lateral_m": ("contact_lateral_m", "m"), "xi": ("longitudinal_creepage", "1"),
-                  "eta": ("lateral_creepage", "1"), "spin": ("spin_creepage_per_m", "1/m")}
+# a suspension element's channels: (the sensor's kind, the catalogue pattern)
+ELEMENT_PATTERNS = (("force", "{element}_force_{axis}_n"), ("displacement", "{element}_displacement_{axis}_m"))
+# an air spring's channels air_spring{spring}_<key>, in the catalogue's order
+SPRING_KEYS = tuple(c.pattern.removeprefix("air_spring{spring}_") for c in catalogue.CHANNELS
+                    if c.pattern.startswith("air_spring{spring}_"))
+# s of simulated time between the compiled path's Python calls (drain the records, progress, Ctrl-C): at
+# the reference run's 12x real time about 20 ms of wall time; the ring buffers hold 16384 steps
+DRAIN_PERIOD = 0.25
 FADE_IN_LENGTH = 50.0  # m: the irregularities fade in over this length (railsim.track.RailPositions)
 SPEED_HOLD_DAMPING = 2e6  # N s/m: the speed holder's rate (speed error = resistance / this)
 DIVERGED_FORCE = 50e6  # N: a wheel-rail normal force beyond this is a blown-up solution, not a running car
 log = logging.getLogger("railsim")
-
-
-def vehicle_parameters(spec) -> VehicleParameters:
-    g, s = spec.geometry, spec.secondary
-    air = s.air_spring.parameters() if s.air_spring is not None else None
-    if air is not None:  # the levelled car's load per spring sets each spring's pressure (docs/airspring.md)
-        load = spec.carbody.mass * GRAVITY / 4  # assembly.py: the carbody's share per bogie side
-        mismatch = air.load_mismatch(load)
-        if mismatch is not None and abs(mismatch) > LOAD_TOLERANCE:
-            log.warning("air spring: its stated pressure carries %.4g kN, the car loads each spring with %.4g kN; "
-                        "the load sets the pressure", air.static_load / 1e3, load / 1e3)
-        air = air.at_static_load(load)
-    linear = (tuple(s.linear.stiffness), tuple(s.linear.damping), s.linear.bending_stiffness) if s.linear else None
-    return VehicleParameters(
-        wheel_radius=g.wheel_radius, semi_wheelbase=g.semi_wheelbase, semi_bogie_distance=g.semi_bogie_distance,
-        primary_lateral=g.primary_lateral_semi_spacing, secondary_lateral=g.secondary_lateral_semi_spacing,
-        carbody_cg_height=g.carbody_cg_height, bogie_cg_height=g.bogie_cg_height, secondary_height=g.secondary_height,
-        carbody=Body(spec.carbody.mass, tuple(spec.carbody.inertia)),
-        bogie=Body(spec.bogie.mass, tuple(spec.bogie.inertia)),
-        wheelset=Body(spec.wheelset.mass, tuple(spec.wheelset.inertia)),
-        primary_stiffness=tuple(spec.primary.stiffness), primary_damping=tuple(spec.primary.damping),
-        air_spring=air, linear_secondary=linear, lateral_damper=s.lateral_damper,
-        yaw_damper=(s.yaw_damper.damping, s.yaw_damper.lateral_semi_spacing, s.yaw_damper.series_stiffness)
-        if s.yaw_damper else None,
-        vertical_damper=_vertical_damper(s.vertical_damper),
-        circuit=s.circuit.parameters(air, bogies=2) if s.circuit is not None else None,
-        flexible=(spec.carbody.flexible.carbody(spec.carbody.mass, spec.carbody.inertia[0])
-                  if spec.carbody.flexible is not None else None),
-        anti_roll_bar=s.anti_roll_bar, traction_link=s.traction_link,
-        bump_stop=(s.bump_stop.displacement, s.bump_stop.force) if s.bump_stop else None)
-
-
-def _vertical_damper(spec):
-    """(damping or None, (velocity, force) table or None, lateral semi-spacing, series stiffness or None)."""
-    if spec is None:
-        return None
-    table = np.array(spec.force_velocity.table(), dtype=float) if spec.force_velocity is not None else None
-    return spec.damping, table, spec.lateral_semi_spacing, spec.series_stiffness
-
-
-def contact_model(spec) -> ContactModel:
-    """The wheel-rail contact model of a vehicle spec: its profile pair, or conical wheels."""
-    model = profile_contact_model(spec)
-    if spec.contact.model == "conical":
-        return model.conical(spec.contact.conicity, spec.geometry.wheel_radius)
-    return model
-
-
-def profile_contact_model(spec) -> ContactModel:
-    """The strip contact model of the vehicle's profile pair, whatever its contact model (cached per process)."""
-    return _contact_model(*_contact_key(spec))
-
-
-def contact_table_of(spec):
-    """The contact geometry table of the vehicle's profile pair (cached per process)."""
-    return _contact_table(*_contact_key(spec))
-
-
-def contact_parameters(spec, creep_law: str | None = None) -> ContactParameters:
-    return ContactParameters(friction=spec.contact.friction, creep_law=creep_law or spec.contact.creep_law)
-
-
-def _contact_key(spec) -> tuple:
-    c = spec.contact
-    return c.wheel_profile, c.rail_profile, c.gauge, c.flange_back, spec.geometry.wheel_radius, c.rail_inclination
-
-
-@functools.lru_cache(maxsize=8)
-def _contact_table(wheel, rail, gauge, flange_back, radius, inclination):
-    """The contact table of a profile pair and layout, built once per process (about a second)."""
-    return contact_table(_pair(wheel, rail, gauge, flange_back, radius, inclination), 0.012, 1e-4)
-
-
-def _pair(wheel, rail, gauge, flange_back, radius, inclination) -> WheelsetOnTrack:
-    layout = Layout(gauge=gauge, flange_back=flange_back, wheel_radius=radius, rail_inclination=math.atan(inclination))
-    return WheelsetOnTrack(load(wheel, "wheel"), load(rail, "rail"), layout)
-
-
-@functools.lru_cache(maxsize=8)
-def _contact_model(*key) -> ContactModel:
-    return _strip_model(_pair(*key))
-
-
-def rails_function(irregularities, ideal_until: float = 0.0, ramp: float = 50.0):
-    """The rails' displacements along the track (railsim.track.rails.RailPositions), or None."""
-    if irregularities is None:
-        return None
-    return RailPositions(irregularities, ideal_until, ramp)
 
 
 @dataclass
@@ -166,7 +84,7 @@ def step_choice(scenario: ScenarioInput, params: VehicleParameters, model_contac
                                    model_contact.cone_kalker)
     else:
         hertz_k, a1, b1, kalker = centre["hertz_k"], centre["a1"], centre["b1"], centre["kalker"]
-    q0 = params.static_wheel_load()
+    q0 = params.static_wheel_load()  # the heaviest wheel's: its contact modes are the fastest (the lowest limit)
     modes = stepping.fastest_modes(scenario.speed, params.wheelset.mass, params.wheelset.inertia[1],
                                    params.wheel_radius, q0, (q0 / hertz_k) ** (2 / 3), (a1, b1), kalker[:2],
                                    model_contact.shear_modulus, contact.hunt_crossley, track)
@@ -193,7 +111,7 @@ def check_output_channels(scenario: ScenarioInput) -> None:
                           scenario.speed, None, scenario.solver.integrator == "RK44",
                           scenario.comfort_points_lateral_offset, 0.0, track=scenario.track.structure.lumped(),
                           speed_hold=SPEED_HOLD_DAMPING)
-    check_channel_patterns(scenario.output.channels, model, WHEEL_CHANNELS)
+    check_channel_patterns(scenario.output.channels, model)
 
 
 def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
@@ -203,9 +121,10 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     contact = contact_parameters(scenario.vehicle)
     irregularities = build_irregularities(scenario.track)
     explicit = scenario.solver.integrator == "RK44"
-    half_length = params.semi_bogie_distance + params.semi_wheelbase
-    x0 = half_length + 5.0  # the rear wheelset 5 m into the track
-    fade_start = x0 + half_length + 5.0  # the irregularities fade in over 50 m from here
+    axles = params.running_gear.wheelset_positions  # from the carbody's centre, front to back
+    front, rear = axles[0], -axles[-1]  # how far the front and the rear wheelset lie from it
+    x0 = rear + 5.0  # the rear wheelset 5 m into the track
+    fade_start = x0 + front + 5.0  # the irregularities fade in over 50 m from here
     rails_at = rails_function(irregularities, ideal_until=fade_start, ramp=FADE_IN_LENGTH)
     segments = scenario.track.segments or []
     curved = any(segment.type != "tangent" for segment in segments)
@@ -220,8 +139,8 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
                           speed_hold=SPEED_HOLD_DAMPING)
     mbs = model.mbs
     from railsim.outputs import check_channel_patterns  # a pattern matching no channel: bad input, before the solve
-    check_channel_patterns(scenario.output.channels, model, WHEEL_CHANNELS)
-    length_needed = scenario.speed * scenario.run_time + 4 * half_length + 15
+    check_channel_patterns(scenario.output.channels, model)
+    length_needed = scenario.speed * scenario.run_time + 2 * (front + rear) + 15
     if length_needed > scenario.track.total_length:
         from railsim.config import InputError
 
@@ -259,18 +178,19 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         for name, item in model.items.items():
             for kind, variable in (("force", _OVT.ForceLocal), ("displacement", _OVT.DisplacementLocal)):
                 # only for channels the output asks for (each sensor costs in every sample)
-                wanted = [f"{name}_{kind}_{axis}_{'n' if kind == 'force' else 'm'}" for axis in "xyz"]
+                family = catalogue.channel(dict(ELEMENT_PATTERNS)[kind])
+                wanted = [family.name(element=name, axis=axis) for axis in "xyz"]
                 if any(fnmatch.fnmatchcase(key, pattern) for key in wanted for pattern in scenario.output.channels):
                     sensors[f"{name}:{kind}"] = mbs.AddSensor(ii.SensorObject(objectNumber=item,
                                                                              outputVariableType=variable, **store))
 
-    wheel_records = []  # the readable contact's wheels at every step
+    wheel_records: Any = []  # the readable contact's wheels at every step (rows; the kernel's array at the end)
     compiled_contact = kernel is not None and kernel.contact is not None
     steps = int(round(scenario.run_time / step))
     bar = tqdm(total=round(scenario.run_time, 3), unit="s sim", disable=None if progress else True, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s simulated [{elapsed}<{remaining}, {postfix}]")
     wheels_count = 2 * len(model.wheelsets)
-    state = {"next": 0.0, "stop": "", "shown": 0.0}
+    state: dict[str, Any] = {"next": 0.0, "stop": "", "shown": 0.0}
     window = max(1, int(round(2.0 / (scenario.speed * step))))  # steps over 2 m of track
     if kernel is not None:
         kernel.prepare(0.0, step, period, steps, window, Y_OVER_Q_DERAILMENT, DIVERGED_FORCE, ring=True)
@@ -311,7 +231,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         return ""
 
     def progress_and_interrupt(t) -> bool:
-        """Every 0.05 s of simulated time (or every step on the readable path): the kernel's records,
+        """Every DRAIN_PERIOD of simulated time (or every step on the readable path): the kernel's records,
         progress, Ctrl-C."""
         if kernel is not None:
             kernel.drain()
@@ -332,8 +252,9 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         state["stop"] = readable_checks(mbs_, t - step)
         return not state["stop"] and progress_and_interrupt(t)
 
-    if compiled_contact:  # no Python on the steps between: the kernel's flag and a callback every 0.05 s
-        pre = native.pre_step_function(kernel.status, progress_and_interrupt, 0.05)
+    if compiled_contact:  # no Python on the steps between: the kernel's flag, and a callback every DRAIN_PERIOD
+        assert kernel is not None
+        pre = native.pre_step_function(kernel.status, progress_and_interrupt, DRAIN_PERIOD)
         mbs.SetPreStepUserFunction(pre.function)
     else:
         mbs.SetPreStepUserFunction(pre_step)
@@ -372,9 +293,9 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         record(mbs, end)
     channels, units, solver_rate = _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
     simulated = float(channels["time_s"][-1]) if len(channels["time_s"]) else 0.0
-    plot_series = {}
+    plot_series: dict = {}
     summary = _summary(scenario, params, channels, simulated, wall, irregularities, solver_rate,
-                       zone_start_m=fade_start + FADE_IN_LENGTH - (x0 - half_length), plot_series=plot_series)
+                       zone_start_m=fade_start + FADE_IN_LENGTH - (x0 - rear), plot_series=plot_series)
     summary["solver"] = stepping_info
     summary["track_model"] = _track_summary(model, scenario)
     summary["complete"] = not state["stop"]
@@ -428,18 +349,18 @@ def rotation_matrices(vectors: np.ndarray) -> np.ndarray:
 def _element_channels(model, sensors, n) -> tuple:
     """(suspension element channels, air-spring channel dicts) per output sample."""
     mbs, kernel = model.mbs, model.compiled
-    channels, units = {}, {}
+    channels: dict = {}
+    units: dict = {}
     if kernel is None:
         springs = [spring.channels(mbs, sens) for spring, sens in zip(model.air_springs, sensors["springs"])]
         for name in model.items:
-            for kind, unit in (("force", "N"), ("displacement", "m")):
+            for kind, pattern in ELEMENT_PATTERNS:
                 if f"{name}:{kind}" not in sensors:
                     continue
                 data = mbs.GetSensorStoredData(sensors[f"{name}:{kind}"])[:n, 1:4]
                 axes = next(e.axes for e in model.suspension if e.name == name)
                 for j, (b, sign) in enumerate(axes):
-                    key = f"{name}_{kind}_{'xyz'[b]}_{'n' if unit == 'N' else 'm'}"
-                    channels[key], units[key] = sign * data[:, j], unit
+                    put(channels, units, pattern, sign * data[:, j], element=name, axis="xyz"[b])
         return channels, units, springs
     outputs = kernel.outputs_of(kernel.recorded_outputs()[:n])
     joints = outputs["elements"]
@@ -449,6 +370,7 @@ def _element_channels(model, sensors, n) -> tuple:
     for e, element in enumerate(model.suspension):
         if element.kind == el.AIR_SPRING:
             first = int(kernel.rows[e, el.STATE])
+            assert states is not None  # an air spring has internal states
             data = {"force_z_n": -joints[:, e, 2], "compression_z_m": element.air[1] - joints[:, e, 8],
                     "deflection_y_m": joints[:, e, 7], "z2_z_m": states[:, first + 2]}
             if element.air[0].has_air_mass:
@@ -458,11 +380,10 @@ def _element_channels(model, sensors, n) -> tuple:
             springs.append(data)
             continue
         # joint component j is sign x bogie component b: channels in the bogie's axes (x forward, y left, z up)
-        for kind, unit, columns in (("force", "N", slice(0, 3)), ("displacement", "m", slice(6, 9))):
+        for (_, pattern), columns in zip(ELEMENT_PATTERNS, (slice(0, 3), slice(6, 9))):
             data = joints[:, e, columns]
             for j, (b, sign) in enumerate(element.axes):
-                key = f"{element.name}_{kind}_{'xyz'[b]}_{'n' if unit == 'N' else 'm'}"
-                channels[key], units[key] = sign * data[:, j], unit
+                put(channels, units, pattern, sign * data[:, j], element=element.name, axis="xyz"[b])
     return channels, units, springs
 
 
@@ -476,7 +397,8 @@ def air_circuit_channels(kernel, states) -> list:
     for k in range(len(kernel.circuit[2])):
         o = pneumatics.HEADER + k * pneumatics.SPRING_SIZE
         mass = states[:, kernel.circuit_offset + pneumatics.STATES_PER_SPRING * k + pneumatics.MASS_STATE]
-        pressure = mass * params[pneumatics.GAS_RT] / params[o + pneumatics.S_VOLUME] - params[o + pneumatics.S_P_ATM]
+        pressure = (pneumatics.gas_pressure(mass, params[pneumatics.GAS_RT], params[o + pneumatics.S_VOLUME])
+                    - params[o + pneumatics.S_P_ATM])
         out.append({"air_mass_kg": mass, "static_gauge_pressure_pa": pressure})
     return out
 
@@ -490,7 +412,7 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
     if model.compiled is not None:
         n = min(n, len(model.compiled.recorded_outputs()))
     times = rot[:n, 0]
-    channels["time_s"], units["time_s"] = times, "s"
+    put(channels, units, "time_s", times)
     rotations = rot[:n, 1:10].reshape(n, 3, 3)
     gravity = np.array([0.0, 0.0, GRAVITY])
     modal = mbs.GetSensorStoredData(sensors["carbody_modes_acc"])[:n, 1:] if "carbody_modes_acc" in sensors else None
@@ -501,29 +423,25 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
         if modal is not None:  # plus the carbody's elastic modes at the point (vehicle/flexible.py)
             body = body + modal @ model.comfort_shapes[p, :, :3]
         for axis, column in zip("xyz", body.T):
-            key = f"floor_{name}_a{axis}_mps2"
-            channels[key], units[key] = column, "m/s^2"
+            put(channels, units, "floor_{point}_a{axis}_mps2", column, point=name, axis=axis)
     arc = None
     for name, (pos, vel, rotation) in _body_states(model, sensors, n).items():
         relative = track_relative(pos, rotation, frames)
-        for key, unit, values in ((f"{name}_lateral_rel_m", "m", relative["lateral"]),
-                                  (f"{name}_vertical_rel_m", "m", relative["vertical"]),
-                                  (f"{name}_roll_rel_rad", "rad", relative["roll"]),
-                                  (f"{name}_pitch_rel_rad", "rad", relative["pitch"]),
-                                  (f"{name}_yaw_rel_rad", "rad", relative["yaw"])):
-            if not (name.startswith("wheelset") and "pitch" in key):
-                channels[key], units[key] = values, unit
+        put(channels, units, "{body}_lateral_rel_m", relative["lateral"], body=name)
+        put(channels, units, "{body}_vertical_rel_m", relative["vertical"], body=name)
+        put(channels, units, "{body}_roll_rel_rad", relative["roll"], body=name)
+        if not name.startswith("wheelset"):
+            put(channels, units, "{rigid_body}_pitch_rel_rad", relative["pitch"], rigid_body=name)
+        put(channels, units, "{body}_yaw_rel_rad", relative["yaw"], body=name)
         if name == "carbody":
             arc = relative["arc"]
-            channels["carbody_speed_mps"], units["carbody_speed_mps"] = np.hypot(vel[:, 0], vel[:, 1]), "m/s"
-    channels["track_arc_length_m"], units["track_arc_length_m"] = arc, "m"
+            put(channels, units, "carbody_speed_mps", np.hypot(vel[:, 0], vel[:, 1]))
+    put(channels, units, "track_arc_length_m", arc)
     element_channels, element_units, springs = _element_channels(model, dict(sensors, springs=spring_sensors), n)
     for j, data in enumerate(springs):
-        for key, unit in (("force_z_n", "N"), ("compression_z_m", "m"), ("deflection_y_m", "m"), ("z2_z_m", "m"),
-                          ("air_mass_displacement_m", "m"), ("air_mass_kg", "kg"), ("static_gauge_pressure_pa", "Pa")):
+        for key in SPRING_KEYS:  # the air spring's channels air_spring{spring}_<key>, in the catalogue's order
             if key in data:
-                name = f"air_spring{j + 1}_{key}"
-                channels[name], units[name] = data[key][:n], unit
+                put(channels, units, f"air_spring{{spring}}_{key}", data[key][:n], spring=j + 1)
     channels.update(element_channels)
     units.update(element_units)
     solver_rate = None
@@ -541,13 +459,13 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
         decimated = decimated[:n]
         traction = decimated[:, 0]
         if np.all(np.isfinite(traction)):
-            channels["traction_force_n"], units["traction_force_n"] = traction, "N"
+            put(channels, units, "traction_force_n", traction)
         per_wheel = decimated[:, 1:].reshape(n, -1, len(DETAILS))
         for k in range(len(model.wheelsets)):
             for s, side in enumerate(("left", "right")):
-                for column, (label, unit) in WHEEL_CHANNELS.items():
-                    key = f"wheelset{k + 1}_{side}_{label}"
-                    channels[key], units[key] = per_wheel[:, 2 * k + s, DETAILS.index(column)], unit
+                for entry in catalogue.WHEEL_CHANNELS:
+                    put(channels, units, entry.pattern, per_wheel[:, 2 * k + s, DETAILS.index(entry.detail)],
+                        wheelset=k + 1, side=side)
     return channels, units, solver_rate
 
 
@@ -611,7 +529,8 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         "vehicle_weight_n": params.weight,
         "irregularity_seed": irregularities.seed if irregularities is not None else None,
     }
-    q_columns = [f"wheelset{k}_{side}_Q_n" for k in range(1, 5) for side in ("left", "right")]
+    q_columns = [f"wheelset{k}_{side}_Q_n" for k in range(1, len(params.running_gear.wheelsets) + 1)
+                 for side in ("left", "right")]
     if all(c in channels for c in q_columns):
         summary["static_wheel_loads_n"] = [float(channels[c][0]) for c in q_columns]
     if "carbody_speed_mps" in channels:
@@ -629,21 +548,15 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
                                        f"after the fade-in, less than one {comfort.BLOCK_S:g} s block")
             continue
         ax, ay, az = (channels[f"{key}{axis}_mps2"] for axis in "xyz")
-        weighted = comfort.weight_channels(ax, ay, az, rate)  # filtered from the start, evaluated after the fade-in
-        weighted = dataclasses.replace(weighted, floor_x=weighted.floor_x[first:], floor_y=weighted.floor_y[first:],
-                                       floor_z=weighted.floor_z[first:])
-        mean = comfort.mean_comfort_standard(weighted)
-        cc = comfort.continuous_comfort(weighted)
+        # weighted from the start, evaluated after the fade-in (railsim.comfort.evaluate_point, as railsim comfort)
+        point = comfort.evaluate_point(ax, ay, az, rate, start=first)
         if plot_series is not None:  # the continuous comfort itself, for the report's plot
+            cc = point.continuous
             plot_series.setdefault("continuous_comfort", {})[name] = dict(
                 cc, time_s=np.asarray(cc["time_s"]) + first / rate)
-        points[name] = {"N_MV": mean["N_MV"], "N_VD": comfort.standing_comfort(weighted),
-                        "Cc_x_max": float(np.max(cc["Cc_x"])), "Cc_y_max": float(np.max(cc["Cc_y"])),
-                        "Cc_z_max": float(np.max(cc["Cc_z"])),
-                        "Wz_lateral": comfort.sperling_spectral(ay[first:], rate, "lateral"),
-                        "Wz_vertical": comfort.sperling_spectral(az[first:], rate, "vertical"),
-                        "complete_zone": mean["complete_zone"], "zones": len(mean["zones"]),
-                        "evaluated_from_s": first / rate, "evaluated_s": weighted.duration}
+        points[name] = {**point.values, "vertical_weighting": point.vertical_weighting,
+                        "complete_zone": point.complete_zone, "zones": len(point.values["N_MV_zones"]),
+                        "evaluated_from_s": first / rate, "evaluated_s": point.duration_s}
     summary["comfort"] = points
     if solver_rate is not None and len(solver_rate["time_s"]) > 10:
         q = solver_rate["Q"]
@@ -652,7 +565,7 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         names = [f"wheelset{k // 2 + 1}_{'left' if k % 2 == 0 else 'right'}" for k in range(wheels)]
         try:
             result = safety.en14363(solver_rate["time_s"], distance, solver_rate["Y"], q,
-                                    np.full(wheels, params.static_wheel_load()), names,
+                                    np.repeat(params.static_wheel_loads(), 2), names,
                                     [f"wheelset{k + 1}" for k in range(wheels // 2)],
                                     zone_start_m=min(zone_start_m, 0.5 * float(distance[-1])),
                                     speed_kmh=scenario.speed * 3.6, series=plot_series)

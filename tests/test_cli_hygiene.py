@@ -96,7 +96,7 @@ def test_the_model_lists_the_channels_a_run_records():
 
     (variant,) = load_variants(SCENARIO, ["scenario.duration=0.3"])
     run = simulation.simulate(variant.spec.scenario, progress=False)
-    listed = set(outputs.model_channels(run.model, simulation.WHEEL_CHANNELS))
+    listed = set(outputs.model_channels(run.model))
     recorded = set(run.channels)
     assert recorded - listed == set()
     # listed whenever the element exists, recorded only where it has them (air mass; a finite traction force)
@@ -213,8 +213,8 @@ def test_a_rerun_removes_its_own_old_outputs_only(tmp_path, capsys):
     assert "psd.png" not in names and "d1_windows.png" not in names  # stale: gone
     assert not any(name.endswith(".tmp") for name in names)
     assert {"notes.txt", "run.log"} <= names  # not railsim track's: left alone
-    assert {"track_report.html", "track.png", "irregularities.csv", "track_summary.json", "track.log"} <= names
-    assert json.loads((out / "track_summary.json").read_text())["en13848_d1_standard_deviation"] == {}
+    assert {"track_report.html", "track.png", "irregularities.csv", "summary.json", "track.log"} <= names
+    assert json.loads((out / "summary.json").read_text())["en13848_d1_standard_deviation"] == {}
 
 
 def test_a_rerun_of_another_vehicle_leaves_no_plot_of_the_first(tmp_path, capsys):
@@ -246,13 +246,69 @@ def test_each_command_knows_its_files_and_leaves_the_others():
     assert outputs.written_by("run", "floor_accelerations_front.csv")
     assert outputs.written_by("run", ".timeseries.h5.a1b2c3d4e5f6.tmp")
     assert not outputs.written_by("run", "notes.txt") and not outputs.written_by("run", "sub/summary.json")
-    # railsim comfort RUN_DIR -o RUN_DIR adds to a run's folder: it must not take the run's files
-    run_files = ["summary.json", "timeseries.h5", "report.html", "floor_accelerations_front.csv",
+    # every command's summary is summary.json; apart from it, railsim comfort takes none of a run's files
+    # (and it is not let into a run's folder: test_a_folder_with_another_commands_summary_is_refused)
+    run_files = ["timeseries.h5", "report.html", "floor_accelerations_front.csv",
                  "floor_accelerations.png", "floor_psd.png", "scenario.resolved.yaml", "run.log"]
     assert not any(outputs.written_by("comfort", name) for name in run_files)
-    assert all(outputs.written_by("run", name) for name in run_files)
+    assert all(outputs.written_by("run", name) for name in run_files + ["summary.json"])
     for command in outputs.COMMAND_OUTPUTS:
-        assert outputs.written_by(command, f"{command}.log")
+        assert outputs.written_by(command, f"{command}.log") and outputs.written_by(command, "summary.json")
+    # the summaries' names of earlier releases are still the commands' own (a re-run removes them)
+    assert outputs.written_by("rig", "rig_summary.json") and outputs.written_by("compare", "study.json")
+    assert outputs.written_by("modes", "Vr40L/modes.json") and not outputs.written_by("run", "rig_summary.json")
+
+
+def test_a_folder_with_another_commands_summary_is_refused(tmp_path, capsys):
+    # railsim comfort RUN -o RUN would replace the run's summary.json with its own: exit 2 before anything
+    # is written, one line naming the folder's command and another folder
+    run = tmp_path / "run"
+    run.mkdir()
+    t = [i / 100.0 for i in range(1000)]
+    (run / "floor_accelerations_centre.csv").write_text(
+        "time_s,ax_mps2,ay_mps2,az_mps2\n" + "".join(f"{x},0,0,0.1\n" for x in t))
+    (run / "summary.json").write_text('{"complete": true}')
+    (run / "timeseries.h5").write_bytes(b"")
+    before = {item.name: item.stat().st_mtime_ns for item in run.iterdir()}
+    assert main(["comfort", str(run), "-o", str(run)]) == 2
+    line = one_line(capsys.readouterr().err)
+    assert line.startswith(f"railsim comfort: {run}/: its summary.json is the summary of `railsim run`")
+    assert f"-o {run / 'comfort'}" in line
+    assert {item.name: item.stat().st_mtime_ns for item in run.iterdir()} == before
+    assert main(["comfort", str(run), "-o", str(run / "comfort")]) == 0
+    assert (run / "comfort" / "summary.json").is_file() and (run / "summary.json").read_text() == '{"complete": true}'
+    # a folder of an earlier release (the run's summary.json beside comfort.json and the comfort report)
+    # is still the run's; a summary.json alone, or beside the command's own files, is the command's
+    (run / "comfort.json").write_text("{}")
+    (run / "comfort_report.html").write_text("")
+    assert outputs.summary_owners(run) == {"run"}
+    lone = tmp_path / "lone"
+    lone.mkdir()
+    (lone / "summary.json").write_text("{}")
+    outputs.check_summary_owner(lone, "comfort")
+    outputs.check_summary_owner(run, "run")
+
+
+def test_a_subfolder_summary_is_the_commands_only_beside_its_other_files(tmp_path):
+    # railsim modes writes one folder per variant (summary.json, modes.csv); a study's case folders hold a
+    # run's summary.json: railsim modes into that folder must not take them
+    (tmp_path / "Vr40L").mkdir()
+    (tmp_path / "Vr40L" / "summary.json").write_text("{}")
+    (tmp_path / "Vr40L" / "modes.csv").write_text("")
+    (tmp_path / "case").mkdir()
+    (tmp_path / "case" / "summary.json").write_text("{}")
+    (tmp_path / "case" / "timeseries.h5").write_bytes(b"")
+    found = {str(path.relative_to(tmp_path)) for path in outputs.old_outputs(tmp_path, "modes")}
+    assert found == {"Vr40L/summary.json", "Vr40L/modes.csv"}
+
+
+def test_a_rerun_removes_the_summary_of_an_earlier_release(tmp_path, capsys):
+    out = tmp_path / "track"
+    out.mkdir()
+    (out / "track_summary.json").write_text("{}")  # what railsim track wrote before summary.json
+    assert main(["track", str(TRACK), "-o", str(out)]) == 0
+    assert "track_summary.json" in capsys.readouterr().err  # named in the clearing line
+    assert not (out / "track_summary.json").exists() and (out / "summary.json").is_file()
 
 
 # ------------------------------------------------------------------ -q, -v and logging
@@ -270,7 +326,7 @@ def _noisy_track(arguments):
     with np.errstate(divide="warn"):
         np.float64(1.0) / np.float64(0.0)  # numpy: RuntimeWarning: divide by zero
     logging.getLogger("matplotlib.font_manager").warning("findfont: Font family 'Nope' not found.")
-    results.write_text(arguments.output / "track_summary.json", "{}\n")
+    results.write_text(arguments.output / "summary.json", "{}\n")
     from railsim.cli import _say
 
     _say("the result table")

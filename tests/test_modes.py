@@ -193,7 +193,7 @@ def test_reservoir_lowers_the_irico_carbody_bounce():
         how = modes.Linearisation()
         found, _, _ = modes.vehicle_modes(spec, 30.0, how)
         bounce = _named(found, "carbody bounce").frequency_hz
-        from railsim.simulation import vehicle_parameters
+        from railsim.config.build import vehicle_parameters
 
         params = vehicle_parameters(spec)
         spring = model.equivalent_linear(params.air_spring, how.airspring_amplitude, how.airspring_frequency)
@@ -227,7 +227,7 @@ def test_cli_stability_finds_the_conical_critical_speed(capsys, tmp_path):
                  "--points", "5", "--no-progress", "-o", str(tmp_path), "--set", "vehicle.contact.model=conical",
                  "--set", "vehicle.contact.conicity=0.2", "--set", "vehicle.contact.creep_law=linear"]
     assert main(arguments) == 0
-    data = json.loads((tmp_path / "stability.json").read_text())
+    data = json.loads((tmp_path / "summary.json").read_text())
     critical = data["linear_critical_speed_mps"]
     assert 70.0 < critical < 90.0
     assert "bogie hunting" in data["critical_mode"]["name"]
@@ -246,7 +246,7 @@ def test_cli_nonlinear_critical_speed_by_a_speed_ramp(capsys, tmp_path):
     arguments = ["stability", str(ROOT / "vehicles" / "manchester_bm1.yaml"), "--speeds", "80..90 m/s", "--points", "2",
                  "--nonlinear", "--ramp", "4 m/s**2", "--no-progress", "-o", str(tmp_path)]
     assert main(arguments) == 0
-    data = json.loads((tmp_path / "stability.json").read_text())
+    data = json.loads((tmp_path / "summary.json").read_text())
     record = data["nonlinear"]
     assert "trace" not in record
     assert record["limit_cycle_amplitude_m"] > 3e-3  # flange contact

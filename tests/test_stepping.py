@@ -34,13 +34,13 @@ def test_creep_relaxation_matches_the_linearised_car():
     # the fastest real eigenvalue of the assembled car, linearised by railsim.modes (spin-free wheelsets,
     # conical wheels, Kalker's linear creep), against the step rule's closed form
     # -(2 f11 / V)(1 / m + r0^2 / I_yy): within 10 % at 120 and 40 km/h, and it grows as 1 / V
-    from railsim import modes, simulation
-    from railsim.config import load_variants
+    from railsim import modes
+    from railsim.config import build, load_variants
 
     (variant,) = load_variants(SCENARIO)
     vehicle = variant.spec.scenario.vehicle
-    params = simulation.vehicle_parameters(vehicle)
-    cone = simulation.profile_contact_model(vehicle).conical(0.2, params.wheel_radius)
+    params = build.vehicle_parameters(vehicle)
+    cone = build.profile_contact_model(vehicle).conical(0.2, params.wheel_radius)
     q0 = params.static_wheel_load()
     found = {}
     for speed in (120 / 3.6, 40 / 3.6):

@@ -64,14 +64,14 @@ def p2_of_the_car(scenario):
     import exudyn as exu
     import exudyn.itemInterface as ii
 
-    from railsim import simulation
+    from railsim.config import build
     from railsim.exudyn_settings import solver_settings
     from railsim.vehicle.assembly import build_vehicle
 
-    params = simulation.vehicle_parameters(scenario.vehicle)
-    contact = simulation.contact_model(scenario.vehicle)
+    params = build.vehicle_parameters(scenario.vehicle)
+    contact = build.contact_model(scenario.vehicle)
     track = scenario.track.structure.lumped()
-    model = build_vehicle(params, contact, simulation.contact_parameters(scenario.vehicle), scenario.speed, None, True,
+    model = build_vehicle(params, contact, build.contact_parameters(scenario.vehicle), scenario.speed, None, True,
                           track=track)
     mbs = model.mbs
     node = model.wheelsets[0]["node"]

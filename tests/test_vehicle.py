@@ -9,7 +9,7 @@ import pytest
 from scipy import signal
 
 from railsim import simulation
-from railsim.config import load_variants
+from railsim.config import build, load_variants
 from railsim.exudyn_settings import solver_settings
 from railsim.jobs.run import run_scenario
 from railsim.vehicle.assembly import build_vehicle
@@ -21,7 +21,7 @@ from tests.conftest import ROOT
 def irico():
     (variant,) = load_variants(ROOT / "examples" / "irico_dmu_tangent_fra5.yaml")
     scenario = variant.spec.scenario
-    return scenario, simulation.vehicle_parameters(scenario.vehicle), simulation.contact_model(scenario.vehicle)
+    return scenario, build.vehicle_parameters(scenario.vehicle), build.contact_model(scenario.vehicle)
 
 
 def run(model, duration, step=1e-3, period=0.005):

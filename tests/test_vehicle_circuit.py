@@ -15,10 +15,11 @@ import pytest
 
 from railsim import simulation
 from railsim.airspring import circuit as pneumatics
-from railsim.config import load_variants
+from railsim.config import build, load_variants
 from railsim.exudyn_settings import solver_settings
 from railsim.vehicle import elements as el
-from railsim.vehicle.assembly import GRAVITY, build_vehicle
+from railsim.vehicle.assembly import build_vehicle
+from railsim.vehicle.parameters import GRAVITY
 from tests.conftest import ROOT
 
 STEP = 1 / 1200
@@ -31,9 +32,9 @@ def _car(tmp_path, overrides=()):
                     "  speed: 120 km/h\n  duration: 30 s\n")
     (variant,) = load_variants(path, list(overrides))
     scenario = variant.spec.scenario
-    params = simulation.vehicle_parameters(scenario.vehicle)
-    model = build_vehicle(params, simulation.contact_model(scenario.vehicle),
-                          simulation.contact_parameters(scenario.vehicle),
+    params = build.vehicle_parameters(scenario.vehicle)
+    model = build_vehicle(params, build.contact_model(scenario.vehicle),
+                          build.contact_parameters(scenario.vehicle),
                           scenario.speed, None, True, 1.0, 20.0, speed_hold=2e6)
     return scenario, params, model
 

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from railsim import modes, simulation
-from railsim.config import load_variants
+from railsim.config import build, load_variants
 from railsim.exudyn_settings import solver_settings
 from railsim.vehicle import flexible as fx
 from railsim.vehicle import kernel as vk
@@ -25,8 +25,8 @@ def spec():
 
 
 def _model(spec):
-    params = simulation.vehicle_parameters(spec)
-    model = build_vehicle(params, simulation.contact_model(spec), simulation.contact_parameters(spec), 120 / 3.6,
+    params = build.vehicle_parameters(spec)
+    model = build_vehicle(params, build.contact_model(spec), build.contact_parameters(spec), 120 / 3.6,
                           None, True, 1.0, 20.0, speed_hold=2e6)
     model.mbs.Assemble()
     return params, model

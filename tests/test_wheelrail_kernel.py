@@ -5,8 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from railsim import simulation
-from railsim.config import load_variants
+from railsim.config import build, load_variants
 from railsim.track import RailPositions
 from railsim.track.irregularity import Irregularities
 from railsim.wheelrail.forces import ContactParameters, wheelset_forces
@@ -17,7 +16,7 @@ from tests.conftest import ROOT
 @pytest.fixture(scope="module")
 def s1002():
     (variant,) = load_variants(ROOT / "vehicles" / "manchester_bm1.yaml")
-    return simulation.contact_model(variant.spec.vehicle)
+    return build.contact_model(variant.spec.vehicle)
 
 
 def _rodrigues(v):

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import functools
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Annotated, Literal
 
 import numpy as np
 import pydantic
@@ -26,8 +26,30 @@ from railsim.airspring.parameters import LOAD_TOLERANCE
 from railsim.airspring.rig import MAX_FREQUENCY, MAX_STEPS_PER_TEST, RigSettings
 from railsim.config.flexible import FlexibleCarbodyInput
 from railsim.config.pneumatics import CircuitInput
-from railsim.config.validation import Quantity, Strict
+from railsim.config.validation import (
+    Area,
+    Damping,
+    Density,
+    Force,
+    ForcePerRadian,
+    Frequency,
+    Length,
+    Mass,
+    MassPerLength,
+    MomentOfInertia,
+    Pressure,
+    RotationalStiffness,
+    Stiffness,
+    Strict,
+    Temperature,
+    Time,
+    Velocity,
+    Volume,
+    unit,
+)
 from railsim.units import UnitError, to_si
+from railsim.vehicle.parameters import beam_shares
+from railsim.wheelrail.laws import CREEP_LAWS
 
 # ---------------------------------------------------------------- air spring
 
@@ -35,16 +57,16 @@ from railsim.units import UnitError, to_si
 class LumpedVertical(Strict):
     """Vertical lumped parameters of paper eq. 3; optionally the load they hold at, so that they follow the load."""
 
-    air_mass: Quantity("kg", ge=0, le=1e4)  # M
-    elastic_stiffness: Quantity("N/m", gt=0, le=1e9)  # K_ez
-    volume_stiffness: Quantity("N/m", ge=0, le=1e9)  # K_vz
+    air_mass: Annotated[Mass, Field(ge=0, le=1e4)]  # M
+    elastic_stiffness: Annotated[Stiffness, Field(gt=0, le=1e9)]  # K_ez
+    volume_stiffness: Annotated[Stiffness, Field(ge=0, le=1e9)]  # K_vz
     orifice_exponent: float = Field(1.8, ge=1.0, le=3.0)  # beta (declared before the damping it sets the unit of)
     orifice_damping: float = Field(ge=0)  # C_z,beta in N (s/m)^beta
     # the static load at which these parameters hold and the effective area: then a different load (rig
     # preload, vehicle) scales M, K_ez, K_vz, C_z with the absolute pressure (AirSpringParameters.at_static_load)
-    static_load: Quantity("N", gt=0, le=1e7) | None = None
-    effective_area: Quantity("m**2", gt=0, le=10) | None = None  # A_e
-    atmospheric_pressure: Quantity("Pa", ge=1e4, le=2e5) = 101325.0  # p_a
+    static_load: Annotated[Force, Field(gt=0, le=1e7)] | None = None
+    effective_area: Annotated[Area, Field(gt=0, le=10)] | None = None  # A_e
+    atmospheric_pressure: Annotated[Pressure, Field(ge=1e4, le=2e5)] = 101325.0  # p_a
 
     @model_validator(mode="after")
     def _reservoir_and_load(self):
@@ -59,6 +81,7 @@ class LumpedVertical(Strict):
     def pressure_law(self) -> PressureLaw | None:
         if self.static_load is None:
             return None
+        assert self.effective_area is not None  # _reservoir_and_load: given with static_load
         return PressureLaw(self.effective_area, self.atmospheric_pressure, self.static_load)
 
     @pydantic.field_validator("orifice_damping", mode="before")
@@ -74,24 +97,24 @@ class LumpedVertical(Strict):
 class PhysicalVertical(Strict):
     """Physical data turned into the vertical lumped parameters by paper eq. 6."""
 
-    reservoir_volume: Quantity("m**3", ge=0, le=10)  # V_r0
-    bellows_volume: Quantity("m**3", gt=0, le=10)  # V_b0
-    pipe_length: Quantity("m", gt=0, le=100)  # l_s
-    pipe_diameter: Quantity("m", gt=0, le=1) | None = None  # d, A_s = pi d^2/4
-    pipe_area: Quantity("m**2", gt=0, le=1) | None = None  # A_s
-    effective_area: Quantity("m**2", gt=0, le=10)  # A_e
-    effective_area_slope: Quantity("m", ge=-100, le=100) = 0.0  # dA_e/dz (m^2 per m), either sign
+    reservoir_volume: Annotated[Volume, Field(ge=0, le=10)]  # V_r0
+    bellows_volume: Annotated[Volume, Field(gt=0, le=10)]  # V_b0
+    pipe_length: Annotated[Length, Field(gt=0, le=100)]  # l_s
+    pipe_diameter: Annotated[Length, Field(gt=0, le=1)] | None = None  # d, A_s = pi d^2/4
+    pipe_area: Annotated[Area, Field(gt=0, le=1)] | None = None  # A_s
+    effective_area: Annotated[Area, Field(gt=0, le=10)]  # A_e
+    effective_area_slope: Annotated[Length, Field(ge=-100, le=100)] = 0.0  # dA_e/dz (m^2 per m), either sign
     # the pressure at the levelled height, stated as absolute or as gauge, or set by the static load it carries;
     # a pressure and a load together must agree within LOAD_TOLERANCE
-    absolute_pressure: Quantity("Pa", gt=0, le=1e8) | None = None  # p0
-    gauge_pressure: Quantity("Pa", gt=0, le=1e8) | None = None  # p_g = p0 - p_a
-    static_load: Quantity("N", gt=0, le=1e7) | None = None  # (p0 - p_a) A_e
-    atmospheric_pressure: Quantity("Pa", ge=1e4, le=2e5) = 101325.0  # p_a
-    air_density: Quantity("kg/m**3", gt=0, le=1e3) | None = None  # rho at p0
-    air_temperature: Quantity("K", ge=100, le=1000) | None = None  # rho = p0/(R T) when no density is given
+    absolute_pressure: Annotated[Pressure, Field(gt=0, le=1e8)] | None = None  # p0
+    gauge_pressure: Annotated[Pressure, Field(gt=0, le=1e8)] | None = None  # p_g = p0 - p_a
+    static_load: Annotated[Force, Field(gt=0, le=1e7)] | None = None  # (p0 - p_a) A_e
+    atmospheric_pressure: Annotated[Pressure, Field(ge=1e4, le=2e5)] = 101325.0  # p_a
+    air_density: Annotated[Density, Field(gt=0, le=1e3)] | None = None  # rho at p0
+    air_temperature: Annotated[Temperature, Field(ge=100, le=1000)] | None = None  # rho = p0/(R T) without a density
     polytropic_index: float = Field(gt=0.99, le=1.41)  # n
     loss_coefficient: float = Field(ge=0, allow_inf_nan=False)  # k_t
-    auxiliary_stiffness: Quantity("N/m", gt=0, le=1e12)  # K_aux
+    auxiliary_stiffness: Annotated[Stiffness, Field(gt=0, le=1e12)]  # K_aux
     orifice_exponent: float = Field(1.8, ge=1.0, le=3.0)  # beta of the force law
     damping_formula_exponent: float = Field(2.0, ge=1.0, le=3.0)  # beta in eq. 6's damping line (printed: 2)
 
@@ -125,13 +148,21 @@ class PhysicalVertical(Strict):
             return self.gauge_pressure
         if self.absolute_pressure is not None:
             return self.absolute_pressure - self.atmospheric_pressure
+        assert self.static_load is not None  # _one_of_each: a pressure or the load
         return self.static_load / self.effective_area
 
     def physical(self) -> PhysicalAirSpring:
-        area = self.pipe_area if self.pipe_area is not None else pipe_area_from_diameter(self.pipe_diameter)
+        if self.pipe_area is not None:
+            area = self.pipe_area
+        else:
+            assert self.pipe_diameter is not None  # _one_of_each
+            area = pipe_area_from_diameter(self.pipe_diameter)
         absolute = self.atmospheric_pressure + self.gauge()
-        density = (self.air_density if self.air_density is not None
-                   else air_density(absolute, self.air_temperature))
+        if self.air_density is not None:
+            density = self.air_density
+        else:
+            assert self.air_temperature is not None  # _one_of_each
+            density = air_density(absolute, self.air_temperature)
         return PhysicalAirSpring(
             reservoir_volume=self.reservoir_volume, bellows_volume=self.bellows_volume,
             pipe_length=self.pipe_length, pipe_area=area, effective_area=self.effective_area,
@@ -158,24 +189,24 @@ class Vertical(Strict):
 class Horizontal(Strict):
     """Lateral and longitudinal parameters of paper eq. 4-5 (the same in x and y)."""
 
-    elastic_stiffness: Quantity("N/m", gt=0, le=1e9)  # K_ew
-    maxwell_stiffness: Quantity("N/m", ge=0, le=1e9) = 0.0  # K_vw
-    maxwell_damping: Quantity("N*s/m", ge=0, le=1e9) = 0.0  # C_w
+    elastic_stiffness: Annotated[Stiffness, Field(gt=0, le=1e9)]  # K_ew
+    maxwell_stiffness: Annotated[Stiffness, Field(ge=0, le=1e9)] = 0.0  # K_vw
+    maxwell_damping: Annotated[Damping, Field(ge=0, le=1e9)] = 0.0  # C_w
     # K_ewz; "estimate": the seed paper's K_exz = 0.7 (K_ex h + load) (its ref. [18]) at the spring's
     # levelled height h and static load, set where the spring is built (AirSpringParameters.with_tilt_estimate)
-    tilt_coupling: Quantity("N/rad", ge=-1e9, le=1e9) | Literal["estimate"] = 0.0
+    tilt_coupling: Annotated[ForcePerRadian, Field(ge=-1e9, le=1e9)] | Literal["estimate"] = 0.0
 
 
 class HauptSedlanInput(Strict):
     enabled: bool = True
-    stiffness: Quantity("N/m", gt=0, le=1e9)  # k_h
-    damping: Quantity("N", gt=0, le=1e9)  # c_h
-    zeta: Quantity("m/s", gt=0, le=100)  # zeta
+    stiffness: Annotated[Stiffness, Field(gt=0, le=1e9)]  # k_h
+    damping: Annotated[Force, Field(gt=0, le=1e9)]  # c_h
+    zeta: Annotated[Velocity, Field(gt=0, le=100)]  # zeta
 
 
 class Rotational(Strict):
-    bending_stiffness: Quantity("N*m/rad", ge=0, le=1e9) = 0.0  # about x and y
-    torsional_stiffness: Quantity("N*m/rad", ge=0, le=1e9) = 0.0  # about z
+    bending_stiffness: Annotated[RotationalStiffness, Field(ge=0, le=1e9)] = 0.0  # about x and y
+    torsional_stiffness: Annotated[RotationalStiffness, Field(ge=0, le=1e9)] = 0.0  # about z
 
 
 class AirSpringInput(Strict):
@@ -198,6 +229,7 @@ class AirSpringInput(Strict):
                         "orifice_damping": v.lumped.orifice_damping, "orifice_exponent": v.lumped.orifice_exponent}
             law = v.lumped.pressure_law()
         else:
+            assert v.physical is not None  # Vertical._exactly_one
             physical = v.physical.physical()
             vertical = lumped_from_physical(physical)
             law = PressureLaw(physical.effective_area, physical.atmospheric_pressure, physical.static_force,
@@ -221,9 +253,9 @@ class AirSpringInput(Strict):
 
 
 class FrequencyRange(Strict):
-    start: Quantity("Hz", gt=0, le=MAX_FREQUENCY)
-    stop: Quantity("Hz", gt=0, le=MAX_FREQUENCY)
-    step: Quantity("Hz", gt=0)
+    start: Annotated[Frequency, Field(gt=0, le=MAX_FREQUENCY)]
+    stop: Annotated[Frequency, Field(gt=0, le=MAX_FREQUENCY)]
+    step: Annotated[Frequency, Field(gt=0)]
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -243,19 +275,19 @@ class HysteresisTest(Strict):
     """One force-displacement loop to plot (paper Fig. 15)."""
 
     direction: Literal["vertical", "lateral", "longitudinal"] = "lateral"
-    amplitude: Quantity("m", gt=0, le=0.5)
-    frequency: Quantity("Hz", gt=0, le=MAX_FREQUENCY)
+    amplitude: Annotated[Length, Field(gt=0, le=0.5)]
+    frequency: Annotated[Frequency, Field(gt=0, le=MAX_FREQUENCY)]
 
 
 class RigInput(Strict):
     direction: Literal["vertical", "lateral", "longitudinal"] = "vertical"
     # the static load; it sets the spring's pressure (AirSpringParameters.at_static_load). Omitted: the load
     # the spring's own pressure carries, (p0 - p_a) A_e (0 for a lumped set without one)
-    preload: Quantity("N", ge=0) | None = None
-    amplitude: Quantity("m", gt=0, le=0.5)  # 0.5 m: beyond any air spring's stroke
+    preload: Annotated[Force, Field(ge=0)] | None = None
+    amplitude: Annotated[Length, Field(gt=0, le=0.5)]  # 0.5 m: beyond any air spring's stroke
     frequencies: FrequencyRange | list[float]  # a list is checked by _frequency_list (one clear message)
     settle_cycles: int = Field(6, ge=1, le=1000)
-    settle_time: Quantity("s", ge=0, le=600) = 1.0
+    settle_time: Annotated[Time, Field(ge=0, le=600)] = 1.0
     measure_cycles: int = Field(4, ge=1, le=1000)
     steps_per_cycle: int = Field(RigSettings.steps_per_cycle, ge=20, le=100000)
     newton_tolerance: float = Field(RigSettings.newton_tolerance, ge=1e-14, le=1e-3)  # relative, generalised-alpha
@@ -340,10 +372,10 @@ class FitInput(Strict):
     direction: Literal["vertical", "lateral", "longitudinal"] = "vertical"  # of data without a direction column
     variant: str | None = None  # the rows of this variant, where the data have a variant column (rig.csv)
     # the static load of the test; it sets the spring's pressure as rig.preload does (omitted: the spring's own)
-    preload: Quantity("N", gt=0) | None = None
+    preload: Annotated[Force, Field(gt=0)] | None = None
     free: dict[str, FreeParameterInput]  # air-spring key path (as --set writes it in that file) -> start, min, max
     settle_cycles: int = Field(6, ge=1, le=1000)
-    settle_time: Quantity("s", ge=0, le=600) = 1.5  # also: force-displacement samples before it are not fitted
+    settle_time: Annotated[Time, Field(ge=0, le=600)] = 1.5  # also: force-displacement samples before it are not fitted
     measure_cycles: int = Field(4, ge=1, le=100)
     samples_per_cycle: int = Field(100, ge=16, le=10000)
     loss_angle_weight: float = Field(1.0, gt=0, le=1e3, allow_inf_nan=False)  # per radian, against ln K_dyn
@@ -376,9 +408,9 @@ class SegmentInput(Strict):
     """One segment of the design geometry; a transition ramps between its neighbours."""
 
     type: Literal["tangent", "transition", "curve"]
-    length: Quantity("m", gt=0, le=MAX_TRACK_LENGTH)
-    radius: Quantity("m", ge=10, le=1e6) | None = None  # curves only
-    cant: Quantity("m", ge=0, le=0.2) | None = None  # curves only; 0.2 m is beyond any line's limit
+    length: Annotated[Length, Field(gt=0, le=MAX_TRACK_LENGTH)]
+    radius: Annotated[Length, Field(ge=10, le=1e6)] | None = None  # curves only
+    cant: Annotated[Length, Field(ge=0, le=0.2)] | None = None  # curves only; 0.2 m is beyond any line's limit
     direction: Literal["left", "right"] | None = None  # curves only
 
     @model_validator(mode="after")
@@ -404,8 +436,8 @@ class SpectrumInput(Strict):
 
 
 class WavelengthBand(Strict):
-    shortest: Quantity("m", gt=0, le=1000)
-    longest: Quantity("m", gt=0, le=1e4)
+    shortest: Annotated[Length, Field(gt=0, le=1000)]
+    longest: Annotated[Length, Field(gt=0, le=1e4)]
 
     @model_validator(mode="after")
     def _ordered(self):
@@ -421,9 +453,9 @@ class MeasuredInput(Strict):
 
 class IrregularityInput(Strict):
     seed: int | None = Field(None, ge=0, lt=2**63)  # numpy takes non-negative seeds
-    step: Quantity("m", gt=0, le=1.0) = 0.25  # <= 1 m: EN 13848 D1 reaches down to 3 m wavelengths
+    step: Annotated[Length, Field(gt=0, le=1.0)] = 0.25  # <= 1 m: EN 13848 D1 reaches down to 3 m wavelengths
     wavelength_band: WavelengthBand = WavelengthBand(shortest=1.0, longest=120.0)
-    fade_in: Quantity("m", ge=0, le=MAX_TRACK_LENGTH) = 50.0
+    fade_in: Annotated[Length, Field(ge=0, le=MAX_TRACK_LENGTH)] = 50.0
     vertical: SpectrumInput | None = None
     alignment: SpectrumInput | None = None
     cross_level: SpectrumInput | None = None
@@ -447,21 +479,25 @@ class IrregularityInput(Strict):
         return self
 
 
+# EI of a rail, N m^2: SectionStiffness, with the unit spelt as the track's messages have always given it
+RailBendingStiffness = Annotated[float, unit("N*m^2")]
+
+
 class TrackStructureInput(Strict):
     """The track under the wheels: a lumped moving track (railsim.track.model) or rigid rails."""
 
     model: Literal["lumped", "rigid"] = "lumped"
     source: str = ""
-    pad_stiffness: Quantity("N/m", gt=0) | None = None
-    pad_damping: Quantity("N*s/m", ge=0) | None = None
-    sleeper_mass: Quantity("kg", gt=0) | None = None
-    ballast_stiffness: Quantity("N/m", gt=0) | None = None
-    ballast_damping: Quantity("N*s/m", ge=0) | None = None
-    sleeper_spacing: Quantity("m", gt=0.2, lt=2.0) | None = None
-    rail_mass: Quantity("kg/m", gt=0) | None = None
-    rail_bending_stiffness: Quantity("N*m^2", gt=0) | None = None
-    lateral_stiffness: Quantity("N/m", gt=0) | None = None
-    lateral_damping: Quantity("N*s/m", ge=0) | None = None
+    pad_stiffness: Annotated[Stiffness, Field(gt=0)] | None = None
+    pad_damping: Annotated[Damping, Field(ge=0)] | None = None
+    sleeper_mass: Annotated[Mass, Field(gt=0)] | None = None
+    ballast_stiffness: Annotated[Stiffness, Field(gt=0)] | None = None
+    ballast_damping: Annotated[Damping, Field(ge=0)] | None = None
+    sleeper_spacing: Annotated[Length, Field(gt=0.2, lt=2.0)] | None = None
+    rail_mass: Annotated[MassPerLength, Field(gt=0)] | None = None
+    rail_bending_stiffness: Annotated[RailBendingStiffness, Field(gt=0)] | None = None
+    lateral_stiffness: Annotated[Stiffness, Field(gt=0)] | None = None
+    lateral_damping: Annotated[Damping, Field(ge=0)] | None = None
 
     @model_validator(mode="after")
     def _complete(self):
@@ -503,9 +539,9 @@ def _default_structure_values() -> dict:
 class TrackInput(Strict):
     description: str = ""
     structure: TrackStructureInput = Field(default_factory=_default_structure)
-    length: Quantity("m", gt=0, le=MAX_TRACK_LENGTH) | None = None  # for a plain tangent without segments
-    gauge: Quantity("m", gt=0.5, lt=2.0) = 1.435
-    cant_reference_width: Quantity("m", gt=0.5, lt=2.5) = 1.5
+    length: Annotated[Length, Field(gt=0, le=MAX_TRACK_LENGTH)] | None = None  # for a plain tangent without segments
+    gauge: Annotated[Length, Field(gt=0.5, lt=2.0)] = 1.435
+    cant_reference_width: Annotated[Length, Field(gt=0.5, lt=2.5)] = 1.5
     segments: list[SegmentInput] | None = None
     irregularities: IrregularityInput | None = None
 
@@ -530,7 +566,10 @@ class TrackInput(Strict):
 
     @property
     def total_length(self) -> float:
-        return self.length if self.segments is None else sum(seg.length for seg in self.segments)
+        if self.segments is None:
+            assert self.length is not None  # _layout: length or segments
+            return self.length
+        return sum((seg.length for seg in self.segments), 0.0)
 
 
 class TrackSpec(Strict):
@@ -543,26 +582,26 @@ class TrackSpec(Strict):
 
 
 class MassInput(Strict):
-    mass: Quantity("kg", gt=0, le=2e5)
-    inertia: list[Quantity("kg*m**2", gt=0, le=1e8)] = Field(min_length=3, max_length=3)  # Ixx, Iyy, Izz
+    mass: Annotated[Mass, Field(gt=0, le=2e5)]
+    inertia: list[Annotated[MomentOfInertia, Field(gt=0, le=1e8)]] = Field(min_length=3, max_length=3)  # Ixx, Iyy, Izz
 
 
 class SpringDamper3(Strict):
-    stiffness: list[Quantity("N/m", ge=0, le=1e10)] = Field(min_length=3, max_length=3)  # x, y, z
-    damping: list[Quantity("N*s/m", ge=0, le=1e8)] = Field(min_length=3, max_length=3)
+    stiffness: list[Annotated[Stiffness, Field(ge=0, le=1e10)]] = Field(min_length=3, max_length=3)  # x, y, z
+    damping: list[Annotated[Damping, Field(ge=0, le=1e8)]] = Field(min_length=3, max_length=3)
 
 
 class LinearSecondary(Strict):
-    stiffness: list[Quantity("N/m", ge=0, le=1e10)] = Field(min_length=3, max_length=3)
-    damping: list[Quantity("N*s/m", ge=0, le=1e8)] = Field(min_length=3, max_length=3)
-    bending_stiffness: Quantity("N*m/rad", ge=0, le=1e9) = 0.0
+    stiffness: list[Annotated[Stiffness, Field(ge=0, le=1e10)]] = Field(min_length=3, max_length=3)
+    damping: list[Annotated[Damping, Field(ge=0, le=1e8)]] = Field(min_length=3, max_length=3)
+    bending_stiffness: Annotated[RotationalStiffness, Field(ge=0, le=1e9)] = 0.0
 
 
 class BumpStop(Strict):
     """Lateral bump stop between bogie and carbody: force (N) against lateral displacement (m), symmetric."""
 
-    displacement: list[Quantity("m", ge=0, le=0.5)] = Field(max_length=1000)
-    force: list[Quantity("N", ge=0, le=1e7)] = Field(max_length=1000)
+    displacement: list[Annotated[Length, Field(ge=0, le=0.5)]] = Field(max_length=1000)
+    force: list[Annotated[Force, Field(ge=0, le=1e7)]] = Field(max_length=1000)
 
     @model_validator(mode="after")
     def _curve(self):
@@ -574,9 +613,10 @@ class BumpStop(Strict):
 
 
 class YawDamper(Strict):
-    damping: Quantity("N*s/m", ge=0, le=1e8)
-    lateral_semi_spacing: Quantity("m", gt=0, le=3)
-    series_stiffness: Quantity("N/m", gt=0, le=1e10) | None = None  # the damper's end stiffness (rubber bushes)
+    damping: Annotated[Damping, Field(ge=0, le=1e8)]
+    lateral_semi_spacing: Annotated[Length, Field(gt=0, le=3)]
+    # the damper's end stiffness (rubber bushes)
+    series_stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)] | None = None
 
 
 class ForceVelocity(Strict):
@@ -587,8 +627,8 @@ class ForceVelocity(Strict):
     points, the last slopes continued beyond them. Both columns increase (a damper dissipates).
     """
 
-    velocity: list[Quantity("m/s", ge=-100, le=100)] = Field(min_length=2, max_length=1000)
-    force: list[Quantity("N", ge=-1e7, le=1e7)] = Field(min_length=2, max_length=1000)
+    velocity: list[Annotated[Velocity, Field(ge=-100, le=100)]] = Field(min_length=2, max_length=1000)
+    force: list[Annotated[Force, Field(ge=-1e7, le=1e7)]] = Field(min_length=2, max_length=1000)
 
     @model_validator(mode="after")
     def _curve(self):
@@ -618,10 +658,10 @@ class VerticalDamper(Strict):
     carbody at the air spring's heights: linear ``damping`` or a ``force_velocity`` curve, with the
     ``series_stiffness`` of its end bushes (a Maxwell element) if given."""
 
-    damping: Quantity("N*s/m", gt=0, le=1e8) | None = None
+    damping: Annotated[Damping, Field(gt=0, le=1e8)] | None = None
     force_velocity: ForceVelocity | None = None
-    lateral_semi_spacing: Quantity("m", gt=0, le=3)
-    series_stiffness: Quantity("N/m", gt=0, le=1e10) | None = None
+    lateral_semi_spacing: Annotated[Length, Field(gt=0, le=3)]
+    series_stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)] | None = None
 
     @model_validator(mode="after")
     def _one_law(self):
@@ -635,10 +675,10 @@ class SecondaryInput(Strict):
     linear: LinearSecondary | None = None
     vertical_damper: VerticalDamper | None = None  # per bogie side
     circuit: CircuitInput | None = None  # the air springs' pneumatic circuit (levelling valves, ...)
-    lateral_damper: Quantity("N*s/m", ge=0, le=1e8) = 0.0  # per bogie
+    lateral_damper: Annotated[Damping, Field(ge=0, le=1e8)] = 0.0  # per bogie
     yaw_damper: YawDamper | None = None  # per bogie side
-    anti_roll_bar: Quantity("N*m/rad", ge=0, le=1e9) = 0.0  # per bogie
-    traction_link: Quantity("N/m", ge=0, le=1e10) = 0.0  # per bogie, longitudinal
+    anti_roll_bar: Annotated[RotationalStiffness, Field(ge=0, le=1e9)] = 0.0  # per bogie
+    traction_link: Annotated[Stiffness, Field(ge=0, le=1e10)] = 0.0  # per bogie, longitudinal
     bump_stop: BumpStop | None = None
 
     @model_validator(mode="after")
@@ -651,14 +691,14 @@ class SecondaryInput(Strict):
 
 
 class VehicleGeometry(Strict):
-    wheel_radius: Quantity("m", gt=0.2, lt=0.7)
-    semi_wheelbase: Quantity("m", gt=0, le=5)
-    semi_bogie_distance: Quantity("m", gt=0, le=20)
-    primary_lateral_semi_spacing: Quantity("m", gt=0, le=1.5)
-    secondary_lateral_semi_spacing: Quantity("m", gt=0, le=1.5)
-    carbody_cg_height: Quantity("m", gt=0, le=5)
-    bogie_cg_height: Quantity("m", gt=0, le=5)
-    secondary_height: Quantity("m", gt=0, le=5)  # height of the secondary suspension's top over the rail
+    wheel_radius: Annotated[Length, Field(gt=0.2, lt=0.7)]
+    semi_wheelbase: Annotated[Length, Field(gt=0, le=5)]
+    semi_bogie_distance: Annotated[Length, Field(gt=0, le=20)]
+    primary_lateral_semi_spacing: Annotated[Length, Field(gt=0, le=1.5)]
+    secondary_lateral_semi_spacing: Annotated[Length, Field(gt=0, le=1.5)]
+    carbody_cg_height: Annotated[Length, Field(gt=0, le=5)]
+    bogie_cg_height: Annotated[Length, Field(gt=0, le=5)]
+    secondary_height: Annotated[Length, Field(gt=0, le=5)]  # height of the secondary suspension's top over the rail
 
 
 # the built-in profile names of railsim.wheelrail.profiles.load; anything else is a file path
@@ -667,18 +707,24 @@ BUILTIN_PROFILES = ("S1002", "UIC60", "60E1")
 MIN_FLANGE_ROOM, MAX_FLANGE_ROOM = 0.044, 0.15  # m
 
 
+if TYPE_CHECKING:  # type checkers take no Literal built from a tuple: to them the name is a str
+    CreepLawName = str
+else:  # Literal["kalker_she", "fastsim", ...], the registry's names: the usual error listing them
+    CreepLawName = Literal[CREEP_LAWS]
+
+
 class ContactInput(Strict):
     wheel_profile: str = "S1002"
     rail_profile: str = "UIC60"
-    rail_inclination: float = Field(0.025, ge=0, le=0.06)  # as a slope: 1/40 = 0.025
-    gauge: Quantity("m", gt=1.0, lt=1.8) = 1.435
-    flange_back: Quantity("m", gt=1.0, lt=1.7) = 1.360
-    friction: float = Field(0.3, gt=0, le=1.0)
-    creep_law: Literal["kalker_she", "fastsim", "polach", "linear"] = "kalker_she"
+    rail_inclination: float = Field(default=0.025, ge=0, le=0.06)  # as a slope: 1/40 = 0.025
+    gauge: Annotated[Length, Field(gt=1.0, lt=1.8)] = 1.435
+    flange_back: Annotated[Length, Field(gt=1.0, lt=1.7)] = 1.360
+    friction: float = Field(default=0.3, gt=0, le=1.0)
+    creep_law: CreepLawName = "kalker_she"  # railsim.wheelrail.laws.LAWS
     # 'profiles': the tabulated contact of the profile pair; 'conical': conical wheels of the given
     # conicity on knife-edge rails, with the pair's Hertz and Kalker data at the centre (linear theory)
     model: Literal["profiles", "conical"] = "profiles"
-    conicity: float | None = Field(None, gt=0, le=1.0)
+    conicity: float | None = Field(default=None, gt=0, le=1.0)
 
     @model_validator(mode="after")
     def _conicity_for_cones(self):
@@ -711,6 +757,58 @@ class CarbodyInput(MassInput):
     flexible: FlexibleCarbodyInput | None = None
 
 
+class BogieLayout(Strict):
+    """One bogie of a layout: its centre's x from the carbody's centre of gravity (+ forward) and its
+    axles' x from the bogie centre, front to back."""
+
+    x: Annotated[Length, Field(ge=-30, le=30)]
+    axles: list[Annotated[Length, Field(ge=-5, le=5)]] = Field(max_length=6)
+
+    @pydantic.field_validator("axles")
+    @classmethod
+    def _axles_front_to_back(cls, axles: list) -> list:
+        if not axles:
+            raise ValueError("a bogie with no wheelsets: give the x of at least one axle")
+        if any(behind >= ahead for ahead, behind in zip(axles, axles[1:])):
+            raise ValueError(f"axles {_metres(axles)}: give them front to back (x decreasing strictly)")
+        if len(axles) == 1 and axles[0] != 0:
+            raise ValueError(f"a one-axle bogie carries its load on its axle: put it at the bogie centre (0 m), "
+                             f"not {axles[0]:g} m")
+        if min(beam_shares(axles)) <= 0:
+            raise ValueError(f"axles {_metres(axles)}: the bogie centre (0 m) lies too far off their middle; on equal "
+                             "primary springs an axle would carry no load")
+        return axles
+
+
+class LayoutInput(Strict):
+    """The car's running gear (docs/vehicle.md, "Layout"): its bogies, front to back."""
+
+    bogies: list[BogieLayout] = Field(max_length=8)
+
+    @pydantic.field_validator("bogies")
+    @classmethod
+    def _bogies_front_to_back(cls, bogies: list) -> list:
+        if len(bogies) < 2:
+            raise ValueError(f"a car stands on at least two bogies, got {len(bogies)}")
+        centres = [bogie.x for bogie in bogies]
+        if any(behind >= ahead for ahead, behind in zip(centres, centres[1:])):
+            raise ValueError(f"bogie centres x {_metres(centres)}: give the bogies front to back (x decreasing "
+                             "strictly)")
+        if min(beam_shares(centres)) <= 0:
+            raise ValueError(f"bogie centres x {_metres(centres)}: the carbody's centre of gravity (x = 0) lies too "
+                             "far off their middle; on equal secondary springs a bogie would carry no load")
+        wheelsets = [bogie.x + dx for bogie in bogies for dx in bogie.axles]
+        for k, (ahead, behind) in enumerate(zip(wheelsets, wheelsets[1:])):
+            if behind >= ahead:
+                raise ValueError(f"wheelsets {k + 1} and {k + 2} overlap (x {ahead:g} m and {behind:g} m from the "
+                                 "carbody's centre): each bogie's axles must lie ahead of the next bogie's")
+        return bogies
+
+
+def _metres(values) -> str:
+    return "[" + ", ".join(f"{value:g} m" for value in values) + "]"
+
+
 class VehicleInput(Strict):
     name: str = ""
     source: str = ""
@@ -721,13 +819,36 @@ class VehicleInput(Strict):
     primary: SpringDamper3  # per axlebox
     secondary: SecondaryInput
     contact: ContactInput = ContactInput()
+    # the bogies and their axles; None: two two-axle bogies at +-semi_bogie_distance, +-semi_wheelbase
+    layout: LayoutInput | None = None
 
     @model_validator(mode="after")
     def _flexible_covers_the_bogies(self):
         flexible = self.carbody.flexible
-        if flexible is not None and not flexible.covers(self.geometry.semi_bogie_distance):
+        half_span = (max(abs(bogie.x) for bogie in self.layout.bogies) if self.layout is not None
+                     else self.geometry.semi_bogie_distance)
+        if flexible is not None and not flexible.covers(half_span):
             raise ValueError(f"carbody.flexible.length {flexible.length:g} m: the bogie centres "
-                             f"(+-{self.geometry.semi_bogie_distance:g} m) lie beyond the carbody's ends")
+                             f"(up to {half_span:g} m from the centre) lie beyond the carbody's ends")
+        return self
+
+    def wheelset_positions(self) -> list[float]:
+        """x of every wheelset from the carbody's centre of gravity, front to back (m)."""
+        if self.layout is None:
+            a, lb = self.geometry.semi_wheelbase, self.geometry.semi_bogie_distance
+            return [lb + a, lb - a, -lb + a, -lb - a]
+        return [bogie.x + dx for bogie in self.layout.bogies for dx in bogie.axles]
+
+    @model_validator(mode="after")
+    def _wheels_apart(self):
+        if self.layout is None:
+            return self
+        wheelsets = self.wheelset_positions()
+        diameter = 2 * self.geometry.wheel_radius
+        for k, (ahead, behind) in enumerate(zip(wheelsets, wheelsets[1:])):
+            if ahead - behind < diameter:
+                raise ValueError(f"layout.bogies: wheelsets {k + 1} and {k + 2} are {ahead - behind:g} m apart, less "
+                                 f"than a wheel's diameter ({diameter:g} m)")
         return self
 
 
@@ -737,12 +858,12 @@ class VehicleSpec(Strict):
 
 class SolverInput(Strict):
     integrator: Literal["RK44", "GeneralizedAlpha"] = "RK44"
-    step: Quantity("s", ge=1e-6, le=0.01) = 1e-3
+    step: Annotated[Time, Field(ge=1e-6, le=0.01)] = 1e-3
 
 
 class OutputInput(Strict):
     # >= 100 Hz: EN 14363's assessment and EN 12299's weightings (Wb reaches 80 Hz) need it
-    sample_rate: Quantity("Hz", ge=100, le=1e5) = 200.0
+    sample_rate: Annotated[Frequency, Field(ge=100, le=1e5)] = 200.0
     # glob patterns of the channels to write
     channels: list[str] = Field(default_factory=lambda: ["*"], max_length=1000)
 
@@ -753,12 +874,13 @@ MAX_SOLVER_STEPS = 1e8  # one run: about a day of wall time at the reference spe
 class ScenarioInput(Strict):
     vehicle: VehicleInput
     track: TrackInput
-    speed: Quantity("m/s", gt=0, le=150)  # 540 km/h
-    duration: Quantity("s", gt=0, le=1e5) | None = None
-    distance: Quantity("m", gt=0, le=MAX_TRACK_LENGTH) | None = None
+    speed: Annotated[Velocity, Field(gt=0, le=150)]  # 540 km/h
+    duration: Annotated[Time, Field(gt=0, le=1e5)] | None = None
+    distance: Annotated[Length, Field(gt=0, le=MAX_TRACK_LENGTH)] | None = None
     solver: SolverInput = SolverInput()
     output: OutputInput = OutputInput()
-    comfort_points_lateral_offset: Quantity("m", ge=0, le=2) = 1.0  # EN 12299 floor points 1 m off the centreline
+    # EN 12299's floor points 1 m off the centreline
+    comfort_points_lateral_offset: Annotated[Length, Field(ge=0, le=2)] = 1.0
 
     @model_validator(mode="after")
     def _how_long(self):
@@ -773,9 +895,35 @@ class ScenarioInput(Strict):
                              f"the limit is {MAX_SOLVER_STEPS:g}")
         return self
 
+    @model_validator(mode="after")
+    def _car_on_track(self):
+        # the cross-field checks of a run, here so that `railsim validate` refuses what `railsim run` would
+        segments = self.track.segments or []
+        if segments and segments[0].type != "tangent":
+            raise ValueError("track.segments[0]: a run's track must start with a tangent (the car starts settled on "
+                             "straight track)")
+        if self.length_needed > self.track.total_length:
+            raise ValueError(f"track: the track is {self.track.total_length:.0f} m long; the run needs "
+                             f"{self.length_needed:.0f} m (speed x duration plus the car)")
+        contact_gauge = self.vehicle.contact.gauge
+        if abs(self.track.gauge - contact_gauge) > 1e-4:
+            raise ValueError(f"track.gauge {self.track.gauge * 1e3:.1f} mm differs from vehicle.contact.gauge "
+                             f"{contact_gauge * 1e3:.1f} mm, for which the wheel-rail contact is built")
+        return self
+
     @property
     def run_time(self) -> float:
-        return self.duration if self.duration is not None else self.distance / self.speed
+        if self.duration is not None:
+            return self.duration
+        assert self.distance is not None  # _how_long: duration or distance
+        return self.distance / self.speed
+
+    @property
+    def length_needed(self) -> float:
+        """Track a run needs, m: the distance run plus the car's length twice and 15 m (the car starts with its
+        rear wheelset 5 m into the track, simulation.simulate)."""
+        axles = self.vehicle.wheelset_positions()
+        return self.speed * self.run_time + 2 * (axles[0] - axles[-1]) + 15
 
 
 class ScenarioSpec(Strict):

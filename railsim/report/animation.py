@@ -10,12 +10,13 @@ import math
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from railsim.config import InputError
 
-BODIES = ("carbody", "bogie1", "bogie2", "wheelset1", "wheelset2", "wheelset3", "wheelset4")
+BODIES = ("carbody", "bogie1", "bogie2", "wheelset1", "wheelset2", "wheelset3", "wheelset4")  # the default car's
 MOTIONS = ("lateral_rel_m", "vertical_rel_m", "roll_rel_rad", "pitch_rel_rad", "yaw_rel_rad")
 CARBODY_HALF_WIDTH = 1.4  # m, drawing only
 CARBODY_HALF_HEIGHT = 1.2  # m, drawing only
@@ -36,24 +37,41 @@ class Geometry:
     carbody_cg_height: float = 1.75
     bogie_cg_height: float = 0.6
     gauge: float = 1.435
+    # the running gear, front to back: (bogie centre x, (its axles' x from the centre, ...)) per bogie
+    # (scenario.vehicle.layout); None: two two-axle bogies at +-semi_bogie_distance, +-semi_wheelbase
+    layout: tuple | None = None
+
+    def running_gear(self) -> tuple:
+        """(bogie centre x, axle offsets) per bogie, front to back."""
+        if self.layout is not None:
+            return self.layout
+        axles = (self.semi_wheelbase, -self.semi_wheelbase)
+        return ((self.semi_bogie_distance, axles), (-self.semi_bogie_distance, axles))
 
 
 def geometry_from_resolved(resolved: dict) -> Geometry:
-    """The drawing geometry from a resolved scenario (scenario.vehicle.geometry, .contact.gauge); what is
-    missing keeps its default."""
+    """The drawing geometry from a resolved scenario (scenario.vehicle.geometry, .contact.gauge, .layout);
+    what is missing keeps its default."""
     from railsim.units import UnitError, to_si
 
     vehicle = ((resolved or {}).get("scenario") or {}).get("vehicle") or {}
     given = dict(vehicle.get("geometry") or {})
     if isinstance(vehicle.get("contact"), dict) and "gauge" in vehicle["contact"]:
         given["gauge"] = vehicle["contact"]["gauge"]
-    values = {}
+    values: dict[str, Any] = {}
     for field in Geometry.__dataclass_fields__:
         if field in given:
             try:
                 values[field] = to_si(given[field], "m")
             except UnitError as error:
                 raise InputError(f"scenario.vehicle.geometry.{field}: {error}") from None
+    bogies = (vehicle.get("layout") or {}).get("bogies") if isinstance(vehicle.get("layout"), dict) else None
+    if bogies:
+        try:
+            values["layout"] = tuple((to_si(bogie["x"], "m"), tuple(to_si(dx, "m") for dx in bogie["axles"]))
+                                     for bogie in bogies)
+        except (UnitError, KeyError, TypeError) as error:
+            raise InputError(f"scenario.vehicle.layout.bogies: {error}") from None
     return Geometry(**values)
 
 
@@ -66,23 +84,27 @@ def _nice(value: float) -> float:
     return 10.0**exponent
 
 
-def _motions(channels: dict, count: int) -> dict:
+def _motions(channels: dict, count: int, bodies=BODIES) -> dict:
     """Per body the five motions (arrays of ``count``); a channel the run lacks is zero."""
     zeros = np.zeros(count)
     return {body: {motion: np.asarray(channels.get(f"{body}_{motion}", zeros), dtype=float) for motion in MOTIONS}
-            for body in BODIES}
+            for body in bodies}
 
 
 def _layout(geometry: Geometry) -> dict:
     """Body -> (x of its centre ahead of the carbody centre, height of its centre, half length, half width,
     half height) in m; bogie 1 and wheelset 1 lead."""
     g = geometry
-    lb, a, r0 = g.semi_bogie_distance, g.semi_wheelbase, g.wheel_radius
-    bodies = {"carbody": (0.0, g.carbody_cg_height, lb + a + 2.0, CARBODY_HALF_WIDTH, CARBODY_HALF_HEIGHT)}
-    for i, xb in enumerate((lb, -lb)):
-        bodies[f"bogie{i + 1}"] = (xb, g.bogie_cg_height, a + 0.6, g.primary_lateral_semi_spacing + 0.1, 0.15)
-        for k, dx in enumerate((a, -a)):
-            bodies[f"wheelset{2 * i + k + 1}"] = (xb + dx, r0, r0, g.gauge / 2 + 0.05, r0)
+    gear, r0 = g.running_gear(), g.wheel_radius
+    reach = max(abs(xb + dx) for xb, axles in gear for dx in axles)  # the farthest axle from the carbody centre
+    bodies = {"carbody": (0.0, g.carbody_cg_height, reach + 2.0, CARBODY_HALF_WIDTH, CARBODY_HALF_HEIGHT)}
+    number = 0
+    for i, (xb, axles) in enumerate(gear):
+        bodies[f"bogie{i + 1}"] = (xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
+                                   g.primary_lateral_semi_spacing + 0.1, 0.15)
+        for dx in axles:
+            number += 1
+            bodies[f"wheelset{number}"] = (xb + dx, r0, r0, g.gauge / 2 + 0.05, r0)
     return bodies
 
 
@@ -103,7 +125,7 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
     Parameters
     ----------
     channels : dict
-        ``time_s`` and, per body (carbody, bogie1, bogie2, wheelset1..4), ``<body>_lateral_rel_m``,
+        ``time_s`` and, per body (carbody, bogie1.., wheelset1.. of ``geometry``), ``<body>_lateral_rel_m``,
         ``_vertical_rel_m``, ``_roll_rel_rad``, ``_pitch_rel_rad``, ``_yaw_rel_rad`` relative to the
         track; ``track_arc_length_m`` if there. A body whose channels are missing is drawn at rest.
     geometry : Geometry
@@ -136,7 +158,9 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
     if "time_s" not in channels or len(channels["time_s"]) < 2:
         raise InputError("the run has no time series to animate (time_s with at least two samples)")
     time = np.asarray(channels["time_s"], dtype=float)
-    present = [body for body in BODIES if any(f"{body}_{motion}" in channels for motion in MOTIONS)]
+    layout = _layout(geometry)
+    bodies = tuple(layout)
+    present = [body for body in bodies if any(f"{body}_{motion}" in channels for motion in MOTIONS)]
     if not present:
         raise InputError("the run has none of the body channels to animate (e.g. carbody_lateral_rel_m; "
                          "output.channels must keep '*_rel_*')")
@@ -148,7 +172,7 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
     if len(frames) > 20_000:
         raise InputError(f"{len(frames)} frames; raise playback or lower fps (at most 20000)")
 
-    motions = _motions(channels, len(time))
+    motions = _motions(channels, len(time), bodies)
     if DISTANCE_KEY in channels:
         distance = np.asarray(channels[DISTANCE_KEY], dtype=float)
     else:
@@ -158,7 +182,6 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
         largest = max(float(np.max(np.abs(motions[b][m][shown_part]))) for b in present
                       for m in ("lateral_rel_m", "vertical_rel_m"))
         exaggeration = _nice(min(max(DRAWN_DISPLACEMENT / largest, 1.0), 1000.0)) if largest > 0 else 1.0
-    layout = _layout(geometry)
     half_car = layout["carbody"][2]
 
     figure = Figure(figsize=(10, 6.5), layout="constrained")
@@ -183,7 +206,7 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
     sleeper_lines = top.vlines([], -geometry.gauge / 2 - 0.3, geometry.gauge / 2 + 0.3, colors="0.85", lw=3, zorder=0)
 
     side_lines, top_lines, spokes = {}, {}, {}
-    for body in BODIES:
+    for body in bodies:
         kind = "wheelset" if body.startswith("wheelset") else ("bogie" if body.startswith("bogie") else "carbody")
         width = 1.0 if kind == "carbody" else 1.5
         side_lines[body], = side.plot([], [], color=colours[kind], lw=width)
@@ -210,7 +233,7 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
     circle = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 25)), np.sin(np.linspace(0, 2 * np.pi, 25))])
 
     def draw(t: float) -> None:
-        at = {body: {m: float(np.interp(t, time, motions[body][m])) * exaggeration for m in MOTIONS} for body in BODIES}
+        at = {body: {m: float(np.interp(t, time, motions[body][m])) * exaggeration for m in MOTIONS} for body in bodies}
         s = float(np.interp(t, time, distance))
         for body, (x, z, half_length, half_width, half_height) in layout.items():
             moved = at[body]

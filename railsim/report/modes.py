@@ -16,13 +16,21 @@ DRAWN_AMPLITUDE = 0.35  # m: the largest displacement of a drawn mode shape
 def _outlines(spec) -> dict:
     """Body -> (x, z of its centre of gravity, half length, half width, half height, outline centre
     height over the CG) for the drawings (m)."""
-    g = spec.geometry
-    lb, a, r0 = g.semi_bogie_distance, g.semi_wheelbase, g.wheel_radius
-    bodies = {"carbody": (0.0, g.carbody_cg_height, lb + a + 2.0, CARBODY_HALF_WIDTH, 1.2, 0.6)}
-    for i, xb in enumerate((lb, -lb)):
-        bodies[f"bogie{i + 1}"] = (xb, g.bogie_cg_height, a + 0.6, g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
-        for k, dx in enumerate((a, -a)):
-            bodies[f"wheelset{2 * i + k + 1}"] = (xb + dx, r0, r0, 0.75, r0, 0.0)
+    g, r0 = spec.geometry, spec.geometry.wheel_radius
+    if spec.layout is not None:  # the bogies front to back: (centre x, its axles' x from the centre)
+        gear = [(bogie.x, tuple(bogie.axles)) for bogie in spec.layout.bogies]
+    else:
+        axles = (g.semi_wheelbase, -g.semi_wheelbase)
+        gear = [(g.semi_bogie_distance, axles), (-g.semi_bogie_distance, axles)]
+    reach = max(abs(xb + dx) for xb, axles in gear for dx in axles)  # the farthest axle from the carbody centre
+    bodies = {"carbody": (0.0, g.carbody_cg_height, reach + 2.0, CARBODY_HALF_WIDTH, 1.2, 0.6)}
+    number = 0
+    for i, (xb, axles) in enumerate(gear):
+        bodies[f"bogie{i + 1}"] = (xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
+                                   g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
+        for dx in axles:
+            number += 1
+            bodies[f"wheelset{number}"] = (xb + dx, r0, r0, 0.75, r0, 0.0)
     return bodies
 
 

@@ -71,7 +71,7 @@ def write_report(result, summary, output):
         rows.append(("H&S z2 [mm]", [(s, t, c[f"air_{s}_z2_z_m"] * 1e3) for s in springs]))
         _plot(output / "air_springs.png", rows, "Air springs: vertical force, deflections, internal states")
         images.append("air_springs.png")
-    wheelsets = [k for k in range(1, 5) if f"wheelset{k}_lateral_rel_m" in c]
+    wheelsets = [k for k in range(1, len(c) + 1) if f"wheelset{k}_lateral_rel_m" in c]
     if wheelsets:
         _plot(output / "wheelsets.png", [
             ("lateral to the track [mm]", [(f"ws{k}", t, c[f"wheelset{k}_lateral_rel_m"] * 1e3) for k in wheelsets]),
@@ -148,12 +148,7 @@ PLOT_CAPTIONS = {
                       "per wheel against time [s], anti-aliased to the output rate (not EN 14363-filtered; the "
                       "verdicts above use the solver-rate forces)."),
 }
-COMFORT_COLUMNS = (("N_MV", "N_MV", indices.N_SCALE, ""), ("N_VD", "N_VD", indices.N_SCALE, ""),
-                   ("Cc_x max", "Cc_x_max", indices.CC_SCALE, "m/s²"),
-                   ("Cc_y max", "Cc_y_max", indices.CC_SCALE, "m/s²"),
-                   ("Cc_z max", "Cc_z_max", indices.CC_SCALE, "m/s²"),
-                   ("Wz lateral", "Wz_lateral", indices.WZ_SCALE, ""),
-                   ("Wz vertical", "Wz_vertical", indices.WZ_SCALE, ""))
+COMFORT_COLUMNS = indices.INDEX_TABLE  # the run report's comfort table: each index a run has (N_VA needs seat channels)
 
 
 def _resolved(result, output) -> dict:
@@ -209,19 +204,22 @@ def _comfort(summary) -> str:
     points = summary.get("comfort", {})
     if not points:
         return page.paragraph(summary.get("comfort_note", "comfort not evaluated"), "note")
+    columns = [index for index in COMFORT_COLUMNS if any(v.get(index.key) is not None for v in points.values())]
     rows = []
     for point, values in points.items():
         row = [point]
-        for _, key, scale, unit in COMFORT_COLUMNS:
-            value = values.get(key)
-            row.append(page.Cell(f"{page.escape(page.number(value, 3, unit))}<br><small class=\"word\">"
-                                 f"{page.escape(indices.scale_word(value, scale))}</small>", raw=True))
+        for index in columns:
+            value = values.get(index.key)
+            row.append(page.Cell(f"{page.escape(page.number(value, 3, index.unit.replace('^2', '²')))}<br>"
+                                 f"<small class=\"word\">{page.escape(indices.scale_word(value, index.scale))}</small>",
+                                 raw=True))
         rows.append(row)
     short = [p for p, v in points.items() if not v.get("complete_zone")]
-    parts = [page.table(["point"] + [c[0] for c in COMFORT_COLUMNS], rows)]
+    parts = [page.table(["point"] + [index.label for index in columns], rows)]
     parts.append(page.paragraph("Words: EN 12299 scales for N (below 1 very comfortable, 1–2 comfortable, 2–4 medium, "
                                 "4–5 uncomfortable) and Cc (below 0.2 m/s² very comfortable, 0.2–0.3 comfortable, "
-                                "0.3–0.4 medium); Sperling's ride-index scale for Wz.", "note"))
+                                "0.3–0.4 medium); Sperling's ride-index scale for Wz; ISO 2631-1 Annex C for a_v "
+                                "(below 0.315 m/s² not uncomfortable).", "note"))
     if short:
         evaluated = points[short[0]].get("evaluated_s", 0)
         parts.append(page.paragraph(f"Short zone: EN 12299 evaluates N_MV over 5-minute zones; this run gives "
@@ -282,7 +280,7 @@ def _page(result, summary, output, images) -> None:
         parts.insert(0, page.paragraph(f"The run stopped early: {result.message}. The figures below cover the part "
                                        "that ran.", "error"))
     report.section("Result", *parts)
-    report.section("Ride comfort (EN 12299, Sperling)", _comfort(summary))
+    report.section("Ride comfort (EN 12299, ISO 2631-1, Sperling)", _comfort(summary))
     report.section("Running safety (EN 14363)", _safety(summary))
     for name in images:
         heading, caption = PLOT_CAPTIONS.get(name, (name, ""))

@@ -1,9 +1,11 @@
-"""Assembly of the carbody - two bogies - four wheelsets model in Exudyn.
+"""Assembly of the car in Exudyn: one carbody on its bogies, each bogie on its wheelsets
+(VehicleParameters.running_gear: by default two bogies of two wheelsets).
 
 Bodies are rigid 6-DOF; wheelsets spin at the running speed. Static preloads are built in, so
 the vehicle starts settled on ideal track: every spring carries its share of the weight at the
-design geometry (levelled air springs carry (p0 - pa) A_e = their load), and each wheelset
-starts at its static Hertz penetration.
+design geometry (VehicleParameters.carbody_shares, primary_loads, static_wheel_loads; levelled
+air springs carry (p0 - pa) A_e = their load), and each wheelset starts at its own static Hertz
+penetration.
 
 Frames: x forward along the (straight) track, y left, z up from the rail top. Wheelsets and
 bogies are numbered from the front.
@@ -13,78 +15,33 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import exudyn as exu
 import exudyn.itemInterface as ii
 import numpy as np
 
-from railsim.airspring import AirSpringParameters
 from railsim.airspring import circuit as air_circuit
 from railsim.airspring import kernel as air_kernel
-from railsim.airspring.circuit import CircuitParameters
 from railsim.airspring.connector import AirSpringConnector
+from railsim.track.model import TrackLumped
 from railsim.vehicle import elements as el
 from railsim.vehicle.compiled import CompiledForces
-from railsim.vehicle.flexible import FlexibleCarbody
+from railsim.vehicle.parameters import GRAVITY, Body, VehicleParameters
 from railsim.wheelrail.elastic import ContactModel
 from railsim.wheelrail.element import WheelRailElement
 from railsim.wheelrail.forces import ContactParameters
 
-GRAVITY = 9.81
 # joint-frame rotation that maps the joint's x axis onto the body's y axis (the axle)
 AXLE_AS_X = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 AIR_SPRING_HEIGHT = 0.25  # m, levelled height of the air spring (marker distance)
 FLOOR_HEIGHT = 1.2  # m over the rail: EN 12299 floor measuring points
 
 
-@dataclass(frozen=True)
-class Body:
-    mass: float
-    inertia: tuple  # Ixx, Iyy, Izz
-
-
-@dataclass(frozen=True)
-class VehicleParameters:
-    """Plain SI parameters of the car (the scenario job fills them from YAML)."""
-
-    wheel_radius: float
-    semi_wheelbase: float
-    semi_bogie_distance: float
-    primary_lateral: float
-    secondary_lateral: float
-    carbody_cg_height: float
-    bogie_cg_height: float
-    secondary_height: float
-    carbody: Body
-    bogie: Body
-    wheelset: Body
-    primary_stiffness: tuple  # per axlebox x, y, z
-    primary_damping: tuple
-    air_spring: AirSpringParameters | None = None
-    linear_secondary: tuple | None = None  # (stiffness xyz, damping xyz, bending)
-    lateral_damper: float = 0.0
-    yaw_damper: tuple | None = None  # (damping, lateral semi-spacing, series stiffness or None)
-    # per bogie side: (damping or None, (velocity, force) table or None, lateral semi-spacing, series stiffness)
-    vertical_damper: tuple | None = None
-    circuit: CircuitParameters | None = None  # the air springs' pneumatic circuit, or None
-    flexible: FlexibleCarbody | None = None  # the carbody's elastic modes, or None
-    anti_roll_bar: float = 0.0
-    traction_link: float = 0.0
-    bump_stop: tuple | None = None  # (displacements, forces)
-
-    @property
-    def weight(self) -> float:
-        return GRAVITY * (self.carbody.mass + 2 * self.bogie.mass + 4 * self.wheelset.mass)
-
-    def static_wheel_load(self) -> float:
-        """Q0 per wheel (N) of the symmetric car."""
-        return self.weight / 8
-
-
 @dataclass
 class VehicleModel:
-    system: object
-    mbs: object
+    system: Any  # exudyn.SystemContainer (Exudyn has no type information)
+    mbs: Any  # exudyn.MainSystem
     parameters: VehicleParameters
     carbody: dict
     bogies: list
@@ -98,8 +55,8 @@ class VehicleModel:
     items: dict = field(default_factory=dict)
     bump_stops: list = field(default_factory=list)  # (object, largest tabulated displacement), readable path
     symbolic: list = field(default_factory=list)  # symbolic user functions, kept alive with the model
-    compiled: object = None  # CompiledForces: the contact and/or the air springs, where compiled
-    track: object = None  # railsim.track.model.TrackLumped under the wheelsets, or None (rigid rails)
+    compiled: CompiledForces | None = None  # the contact and/or the air springs, where compiled
+    track: TrackLumped | None = None  # under the wheelsets, or None (rigid rails)
     flex_node: int | None = None  # the flexible carbody's modal node (NodeGenericODE2), or None
     comfort_shapes: np.ndarray | None = None  # its mode shapes at the comfort points (points, modes, 6)
 
@@ -137,9 +94,12 @@ class Element:
     table: np.ndarray | None = None
     air: tuple | None = None
     flex_point: int = -1  # on a flexible carbody: the body-1 marker's point in the kernel's shape table
+    load: float = 0.0  # the static vertical load it carries (N): the secondary springs' shares of the carbody
 
 
-def _add_body(mbs, body: Body, position, velocity, angular_velocity, explicit: bool):
+def _add_body(mbs, body: Body, position, velocity, angular_velocity, explicit: bool, gravity: bool = True):
+    """A rigid body's node and object, and its weight as an Exudyn load unless ``gravity`` is False (the
+    compiled kernel carries it: CompiledForces' weights)."""
     if explicit:
         node = mbs.AddNode(ii.NodeRigidBodyRotVecLG(referenceCoordinates=list(position) + [0, 0, 0],
                                                     initialVelocities=list(velocity) + list(angular_velocity)))
@@ -149,9 +109,10 @@ def _add_body(mbs, body: Body, position, velocity, angular_velocity, explicit: b
                                               initialVelocities=list(velocity) + [0, 0, 0.5 * wy, 0]))
     obj = mbs.AddObject(ii.ObjectRigidBody(nodeNumber=node, mass=body.mass,
                                            inertia=[*body.inertia, 0.0, 0.0, 0.0]))
-    mass_marker = mbs.AddMarker(ii.MarkerBodyMass(bodyNumber=obj))
-    mbs.AddLoad(ii.LoadMassProportional(markerNumber=mass_marker, loadVector=[0, 0, -GRAVITY]))
-    return {"node": node, "body": obj}
+    if gravity:
+        mass_marker = mbs.AddMarker(ii.MarkerBodyMass(bodyNumber=obj))
+        mbs.AddLoad(ii.LoadMassProportional(markerNumber=mass_marker, loadVector=[0, 0, -GRAVITY]))
+    return {"node": node, "body": obj, "mass": body.mass}
 
 
 def _marker(mbs, body, local, rotation=None):
@@ -303,40 +264,58 @@ def _python_speed_holder(mbs, body: dict, speed: float, damping: float) -> None:
                                    loadVectorUserFunction=force))
 
 
+def _air_spring_connector(mbs, m0: int, m1: int, element: Element, model: VehicleModel) -> None:
+    assert element.air is not None
+    parameters, height, load = element.air
+    model.air_springs.append(AirSpringConnector(mbs, m0, m1, parameters, height, load, name=element.name))
+
+
+def _maxwell_connector(mbs, m0: int, m1: int, element: Element, model: VehicleModel) -> int:
+    table = None if element.table is None else np.asarray(element.table, dtype=float)
+    damper = element.damper
+
+    def stroke_rate(force: float) -> float:  # the damper's velocity at its force
+        if table is not None:
+            return float(el.curve_value(table, 0, len(table), force, 1))
+        return force / damper
+    length = element.offset[element.axis] if element.offset is not None else 0.0
+    return _maxwell_damper(mbs, m0, m1, element.axis, element.series, stroke_rate, length)
+
+
+def _table_damper_connector(mbs, m0: int, m1: int, element: Element, model: VehicleModel) -> int:
+    assert element.table is not None
+    return _table_damper(mbs, m0, m1, element.axis, element.table)
+
+
+def _bump_stop_connector(mbs, m0: int, m1: int, element: Element, model: VehicleModel) -> int:
+    assert element.table is not None
+    item, keep = _bump_stop(mbs, m0, m1, element.table[:, 0], element.table[:, 1])
+    model.symbolic.append(keep)
+    model.bump_stops.append((item, float(element.table[-1, 0])))
+    return item
+
+
+def _linear_connector(mbs, m0: int, m1: int, element: Element, model: VehicleModel) -> int:
+    return mbs.AddObject(ii.RigidBodySpringDamper(
+        markerNumbers=[m0, m1], stiffness=element.stiffness if element.stiffness is not None else np.zeros((6, 6)),
+        damping=element.damping if element.damping is not None else np.zeros((6, 6)),
+        offset=list(element.offset) if element.offset is not None else [0.0] * 6))
+
+
+# the readable path's Exudyn object per element kind (vehicle/elements.py KINDS): builder(mbs, marker 0,
+# marker 1, element, model) -> its object number (an air spring keeps its connector in model.air_springs)
+CONNECTORS = {el.LINEAR: _linear_connector, el.MAXWELL: _maxwell_connector, el.TABLE_DAMPER: _table_damper_connector,
+              el.BUMP_STOP: _bump_stop_connector, el.AIR_SPRING: _air_spring_connector}
+
+
 def _connector(mbs, element: Element, model: VehicleModel) -> None:
     """An element as Exudyn connectors (the readable path: implicit solvers, and the reference of the
     compiled kernel in tests)."""
     m0 = _marker(mbs, element.body0, element.local0, element.rotation0)
     m1 = _marker(mbs, element.body1, element.local1, element.rotation1)
-    if element.kind == el.AIR_SPRING:
-        assert element.air is not None
-        parameters, height, load = element.air
-        model.air_springs.append(AirSpringConnector(mbs, m0, m1, parameters, height, load, name=element.name))
-        return
-    if element.kind == el.MAXWELL:
-        table = None if element.table is None else np.asarray(element.table, dtype=float)
-        damper = element.damper
-
-        def stroke_rate(force: float) -> float:  # the damper's velocity at its force
-            if table is not None:
-                return float(el.curve_value(table, 0, len(table), force, 1))
-            return force / damper
-        length = element.offset[element.axis] if element.offset is not None else 0.0
-        item = _maxwell_damper(mbs, m0, m1, element.axis, element.series, stroke_rate, length)
-    elif element.kind == el.TABLE_DAMPER:
-        assert element.table is not None
-        item = _table_damper(mbs, m0, m1, element.axis, element.table)
-    elif element.kind == el.BUMP_STOP:
-        assert element.table is not None
-        item, keep = _bump_stop(mbs, m0, m1, element.table[:, 0], element.table[:, 1])
-        model.symbolic.append(keep)
-        model.bump_stops.append((item, float(element.table[-1, 0])))
-    else:
-        item = mbs.AddObject(ii.RigidBodySpringDamper(
-            markerNumbers=[m0, m1], stiffness=element.stiffness if element.stiffness is not None else np.zeros((6, 6)),
-            damping=element.damping if element.damping is not None else np.zeros((6, 6)),
-            offset=list(element.offset) if element.offset is not None else [0.0] * 6))
-    model.items[element.name] = item
+    item = CONNECTORS[element.kind](mbs, m0, m1, element, model)
+    if item is not None:
+        model.items[element.name] = item
 
 
 def kernel_rows(elements: list) -> tuple:
@@ -374,27 +353,40 @@ def _damper(name, body0, body1, local0, local1, axis, damping, table, series, le
     return Element(name, el.LINEAR, body0, body1, local0, local1, damping=d)
 
 
-def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: list, wheelset_z: float) -> list:
-    """The car's suspension elements, in the kernel's order."""
-    r0, a, lb = p.wheel_radius, p.semi_wheelbase, p.semi_bogie_distance
-    carbody_share = p.carbody.mass * GRAVITY / 2  # per bogie
-    primary_load = (carbody_share + p.bogie.mass * GRAVITY) / 4  # per axlebox
-    spring_load = carbody_share / 2
+def _air_spring_at(p: VehicleParameters, load: float):
+    """The car's air spring at a spring's static load: its pressure set by that load (the levelling
+    valve's), then the tilt coupling's estimate at its height and load where asked."""
+    assert p.air_spring is not None
+    air = p.air_spring if p.air_spring.static_load == load else p.air_spring.at_static_load(load)
+    return air.with_tilt_estimate(AIR_SPRING_HEIGHT, load)
+
+
+def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: list, wheelset_z: list) -> list:
+    """The car's suspension elements, in the kernel's order: per bogie, front to back, its primary
+    springs (its wheelsets front to back, left then right), its secondary springs, its other elements.
+    ``wheelset_z``: each wheelset's height at its static approach."""
+    r0, gear = p.wheel_radius, p.running_gear
+    carbody_shares = p.carbody_shares()  # per bogie
+    primary_loads = p.primary_loads()  # per axlebox, per wheelset
     kx, ky, kz = p.primary_stiffness
     cx, cy, cz = p.primary_damping
-    gap = r0 - wheelset_z  # the wheelset's marker lies this much below the bogie's
     top_local_z = p.secondary_height - p.carbody_cg_height
     bottom_local_z = p.secondary_height - AIR_SPRING_HEIGHT - p.bogie_cg_height
     centre_local_z = bottom_local_z + p.bogie_cg_height - p.carbody_cg_height  # the carbody at the bogie's level
     elements = []
-    for i, (xb, bogie) in enumerate(zip((lb, -lb), bogies)):
-        for k, dx in enumerate((a, -a)):
-            ws = wheelsets[2 * i + k]
+    number = 0  # wheelsets so far (they are numbered front to back over the car)
+    for i, (xb, bogie) in enumerate(zip(gear.bogies, bogies)):
+        spring_load = carbody_shares[i] / 2  # per bogie side
+        for dx in gear.axles[i]:
+            ws = wheelsets[number]
+            gap = r0 - wheelset_z[number]  # the wheelset's marker lies this much below the bogie's
+            primary_load = primary_loads[number]
+            number += 1
             for side in (1.0, -1.0):
                 # on the axle's axis (spin-free); the marker frames turn the axle (body y) into their x axis,
                 # so that in the joint the wheelset's spin is the first Tait-Bryan angle (never singular)
                 elements.append(Element(
-                    f"primary{2 * i + k + 1}_{'left' if side > 0 else 'right'}", el.LINEAR, bogie, ws,
+                    f"primary{number}_{'left' if side > 0 else 'right'}", el.LINEAR, bogie, ws,
                     (dx, side * p.primary_lateral, r0 - p.bogie_cg_height), (0, side * p.primary_lateral, 0),
                     AXLE_AS_X, AXLE_AS_X, np.diag([ky, kx, kz, 0, 0, 0]), np.diag([cy, cx, cz, 0, 0, 0]),
                     (0.0, 0.0, -gap - primary_load / kz, 0, 0, 0), AXLE_JOINT_AXES))  # pushes the wheelset down
@@ -402,21 +394,24 @@ def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: li
             bottom, top = (0, side * p.secondary_lateral, bottom_local_z), (xb, side * p.secondary_lateral, top_local_z)
             if p.air_spring is not None:
                 elements.append(Element(f"air_spring{2 * i + n + 1}", el.AIR_SPRING, bogie, carbody, bottom, top,
-                                        air=(p.air_spring.with_tilt_estimate(AIR_SPRING_HEIGHT, spring_load),
-                                             AIR_SPRING_HEIGHT, spring_load)))
+                                        air=(_air_spring_at(p, spring_load), AIR_SPRING_HEIGHT, spring_load),
+                                        load=spring_load))
             else:
                 assert p.linear_secondary is not None
-                stiffness, damping, bending = p.linear_secondary
+                stiffness, damping, bending = (p.linear_secondary.stiffness, p.linear_secondary.damping,
+                                               p.linear_secondary.bending)
                 elements.append(Element(f"secondary{2 * i + n + 1}", el.LINEAR, bogie, carbody, bottom, top,
                                         stiffness=np.diag([*stiffness, bending, bending, 0.0]),
                                         damping=np.diag([*damping, 0.0, 0.0, 0.0]),
-                                        offset=(0, 0, AIR_SPRING_HEIGHT + spring_load / stiffness[2], 0, 0, 0)))
+                                        offset=(0, 0, AIR_SPRING_HEIGHT + spring_load / stiffness[2], 0, 0, 0),
+                                        load=spring_load))
         if p.vertical_damper is not None:
-            damping, table, spacing, series = p.vertical_damper
+            vertical = p.vertical_damper
             for side in (1.0, -1.0):
+                spacing = side * vertical.lateral_semi_spacing
                 elements.append(_damper(f"bogie{i + 1}_vertical_damper_{'left' if side > 0 else 'right'}",
-                                        bogie, carbody, (0, side * spacing, bottom_local_z),
-                                        (xb, side * spacing, top_local_z), 2, damping, table, series,
+                                        bogie, carbody, (0, spacing, bottom_local_z), (xb, spacing, top_local_z), 2,
+                                        vertical.damping, vertical.force_velocity, vertical.series_stiffness,
                                         AIR_SPRING_HEIGHT))
         # traction link (x), lateral damper (y) and anti-roll bar (roll) between the bogie centre and the
         # carbody above it, in the bogie's frame
@@ -425,20 +420,21 @@ def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: li
                                 stiffness=np.diag([p.traction_link, 0, 0, p.anti_roll_bar, 0, 0]),
                                 damping=np.diag([0, p.lateral_damper, 0, 0, 0, 0])))
         if p.yaw_damper is not None:
-            damping, spacing, series = p.yaw_damper
+            yaw = p.yaw_damper
             for side in (1.0, -1.0):
                 name = f"bogie{i + 1}_yaw_damper_{'left' if side > 0 else 'right'}"
-                ends = (0, side * spacing, bottom_local_z), (xb, side * spacing, centre_local_z)
-                if series is None:
+                spacing = side * yaw.lateral_semi_spacing
+                ends = (0, spacing, bottom_local_z), (xb, spacing, centre_local_z)
+                if yaw.series_stiffness is None:
                     elements.append(Element(name, el.LINEAR, bogie, carbody, *ends,
-                                            damping=np.diag([damping, 0, 0, 0, 0, 0])))
+                                            damping=np.diag([yaw.damping, 0, 0, 0, 0, 0])))
                 else:
-                    elements.append(Element(name, el.MAXWELL, bogie, carbody, *ends, axis=0, series=series,
-                                            damper=damping))
+                    elements.append(Element(name, el.MAXWELL, bogie, carbody, *ends, axis=0,
+                                            series=yaw.series_stiffness, damper=yaw.damping))
         if p.bump_stop is not None:
             elements.append(Element(f"bogie{i + 1}_bump_stop", el.BUMP_STOP, bogie, carbody, (0, 0, bottom_local_z),
                                     (xb, 0, centre_local_z), axis=1,
-                                    table=np.column_stack([np.asarray(v, dtype=float) for v in p.bump_stop])))
+                                    table=p.bump_stop.table()))
     return elements
 
 
@@ -467,24 +463,26 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
     """
     system = exu.SystemContainer()
     mbs = system.AddSystem()
-    r0, a, lb = p.wheel_radius, p.semi_wheelbase, p.semi_bogie_distance
+    r0, gear = p.wheel_radius, p.running_gear
     v = (speed, 0.0, 0.0)
-    carbody = _add_body(mbs, p.carbody, (x0, 0, p.carbody_cg_height), v, (0, 0, 0), explicit)
-    q_wheel = p.static_wheel_load()
     in_kernel = compiled and explicit
-    compiled_contact = in_kernel and frames is None and builtin_contact is None
+    exudyn_gravity = not in_kernel  # gravity as Exudyn loads on the readable path, in the compiled kernel otherwise
+    carbody = _add_body(mbs, p.carbody, (x0, 0, p.carbody_cg_height), v, (0, 0, 0), explicit, exudyn_gravity)
+    wheel_loads = p.static_wheel_loads()  # per wheelset, front to back
+    # a creep law without a compiled form runs on the readable contact (wheelrail.laws; slow, and it says so)
+    compiled_contact = in_kernel and frames is None and builtin_contact is None and contact.compiled
     on_track = track if (compiled_contact or builtin_contact is not None) else None
-    # the centred wheelset sinks into the rails by the static approach, and the rails by the track's deflection
-    sag = on_track.static_deflection(q_wheel) if on_track is not None else 0.0
-    wheelset_z = r0 - model.static_approach(q_wheel) - sag
+    # each centred wheelset sinks into the rails by its static approach, and the rails by the track's deflection
+    wheelset_z = [r0 - model.static_approach(q) - (on_track.static_deflection(q) if on_track is not None else 0.0)
+                  for q in wheel_loads]
     bogies: list[dict] = []
     wheelsets: list[dict] = []
     elements: list = []  # WheelRailElement per wheelset, or the CompiledForces carrying their contact
-    for xb in (lb, -lb):
-        bogies.append(_add_body(mbs, p.bogie, (x0 + xb, 0, p.bogie_cg_height), v, (0, 0, 0), explicit))
-        for dx in (a, -a):
-            ws = _add_body(mbs, p.wheelset, (x0 + xb + dx, 0, wheelset_z), v, (0, speed / r0 if spin else 0.0, 0),
-                           explicit)
+    for xb, axles in zip(gear.bogies, gear.axles):
+        bogies.append(_add_body(mbs, p.bogie, (x0 + xb, 0, p.bogie_cg_height), v, (0, 0, 0), explicit, exudyn_gravity))
+        for dx in axles:
+            ws = _add_body(mbs, p.wheelset, (x0 + xb + dx, 0, wheelset_z[len(wheelsets)]), v,
+                           (0, speed / r0 if spin else 0.0, 0), explicit, exudyn_gravity)
             wheelsets.append(ws)
             if not spin:
                 _gyroscopic_torque(mbs, ws, p.wheelset.inertia[1], speed / r0)
@@ -492,6 +490,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
         body["slot"] = slot
     track_nodes = []
     for k, ws in enumerate(wheelsets):
+        q_wheel = wheel_loads[k]
         if builtin_contact is not None and on_track is not None:
             node = _track_masses(mbs, on_track, q_wheel)
             _builtin_contact_on_track(mbs, ws, builtin_contact, node, on_track, q_wheel)
@@ -501,7 +500,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
                                                       localPosition=[0, 0, 0]))
             mbs.AddObject(ii.CartesianSpringDamper(
                 markerNumbers=[ground, _marker(mbs, ws, (0, 0, 0))], stiffness=[0, ky, kz], damping=[0, c, c],
-                offset=[0, 0, wheelset_z - 2 * q_wheel / kz]))
+                offset=[0, 0, wheelset_z[k] - 2 * q_wheel / kz]))
         elif compiled_contact:
             if on_track is not None:
                 track_nodes.append(_track_masses(mbs, on_track, q_wheel))
@@ -533,7 +532,8 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
         vehicle.compiled = CompiledForces(
             mbs, nodes + track_nodes, [w["slot"] for w in wheelsets],
             (model, contact, r0, rails_at, 0.0 if spin else speed / r0) if compiled_contact else None,
-            rows, air_rows, tables, track_slots, hold, native_dispatch, circuit, flexible)
+            rows, air_rows, tables, track_slots, hold, native_dispatch, circuit, flexible,
+            weights=[-body["mass"] * GRAVITY for body in [carbody, *bogies, *wheelsets]])
         if compiled_contact:
             elements.append(vehicle.compiled)
     else:
@@ -548,11 +548,12 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
 
 
 def comfort_points(p: VehicleParameters, comfort_offset: float) -> list:
-    """(name, local position on the carbody) of the EN 12299 floor points over the bogie centres and the centre."""
-    lb = p.semi_bogie_distance
-    return [("front", (lb, comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height)),
+    """(name, local position on the carbody) of the EN 12299 floor points: over the frontmost bogie's
+    centre, at the carbody's centre, over the rearmost bogie's centre."""
+    bogies = p.running_gear.bogies
+    return [("front", (bogies[0], comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height)),
             ("centre", (0.0, 0.0, FLOOR_HEIGHT - p.carbody_cg_height)),
-            ("rear", (-lb, comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height))]
+            ("rear", (bogies[-1], comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height))]
 
 
 def _flexible_carbody(mbs, p: VehicleParameters, vehicle: VehicleModel, suspension: list) -> np.ndarray:
@@ -561,13 +562,11 @@ def _flexible_carbody(mbs, p: VehicleParameters, vehicle: VehicleModel, suspensi
     FLEX_POINT of every element attached to the carbody, and the mode shapes at those points."""
     points: list[tuple] = []
     loads: list[tuple] = []
-    spring_load = p.carbody.mass * GRAVITY / 4
     for element in suspension:
         if element.body1 is vehicle.carbody:
             element.flex_point = len(points)
             points.append(element.local1)
-            carries = element.kind == el.AIR_SPRING or element.name.startswith("secondary")
-            loads.append((0.0, 0.0, spring_load if carries else 0.0))  # on the carbody, body axes
+            loads.append((0.0, 0.0, element.load))  # on the carbody, body axes: the secondary springs' shares
     carbody = p.flexible
     assert carbody is not None
     shapes = carbody.shapes(points)

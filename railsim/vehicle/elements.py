@@ -30,6 +30,7 @@ Plain numpy + numba, no Exudyn.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -37,11 +38,33 @@ from numba import njit
 from railsim.airspring import kernel as air
 from railsim.vehicle.flexible import point_frame
 
-LINEAR, MAXWELL, BUMP_STOP, AIR_SPRING, TABLE_DAMPER = range(5)
-KIND_NAMES = {LINEAR: "linear", MAXWELL: "maxwell", BUMP_STOP: "bump_stop", AIR_SPRING: "air_spring",
-              TABLE_DAMPER: "table_damper"}
+
+@dataclass(frozen=True)
+class ElementKind:
+    """A kind of suspension element: its ``code`` (a row's KIND), ``name``, number of internal ``states``
+    (carried by the state node, vehicle/compiled.py) and its force ``law`` in words. Its compiled law is
+    the kind's branch of ``element_force``; its Exudyn object on the readable path is
+    assembly.CONNECTORS[code]."""
+
+    code: int
+    name: str
+    states: int
+    law: str
+
+
+# the registry of element kinds, in code order
+KINDS = (
+    ElementKind(0, "linear", 0, "f = K (u - offset) + D u', 6 x 6 (springs, dampers, links, anti-roll bars)"),
+    ElementKind(1, "maxwell", 1, "a damper (linear, or a force-velocity table) in series with a stiffness, one axis"),
+    ElementKind(2, "bump_stop", 0, "a force-deflection table against |d|, one axis"),
+    ElementKind(3, "air_spring", air.STATES, "the seed paper's air spring (airspring.kernel), 7 internal states"),
+    ElementKind(4, "table_damper", 0, "a force-velocity table, one axis"),
+)
+LINEAR, MAXWELL, BUMP_STOP, AIR_SPRING, TABLE_DAMPER = 0, 1, 2, 3, 4
+assert [k.code for k in KINDS] == [LINEAR, MAXWELL, BUMP_STOP, AIR_SPRING, TABLE_DAMPER]
+KIND_NAMES = {k.code: k.name for k in KINDS}
 AIR_STATES = air.STATES
-STATES = {LINEAR: 0, MAXWELL: 1, BUMP_STOP: 0, AIR_SPRING: AIR_STATES, TABLE_DAMPER: 0}  # internal states per kind
+STATES = {k.code: k.states for k in KINDS}  # internal states per kind
 
 KIND, BODY0, BODY1 = 0, 1, 2
 LOCAL0, LOCAL1 = 3, 6

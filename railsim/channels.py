@@ -1,0 +1,151 @@
+"""The channel catalogue: every time series a vehicle run can write, declared once.
+
+Each entry is a name pattern with placeholders in braces, its unit, what it is and where it comes
+from. The catalogue drives:
+- the names and units the run's extraction writes (railsim.simulation: ``Catalogue.put``);
+- the names a model can record, against which ``output.channels`` patterns are checked
+  (``names_for``, used by railsim.outputs.model_channels);
+- the readable path's suspension sensors (added only for the names a pattern asks for);
+- the channel table of docs/vehicle.md (``markdown_table``; a test keeps the page current).
+
+Adding a channel: its entry here, and the line of railsim/simulation.py that computes it.
+Placeholders: ``{point}`` a floor measuring point (front, centre, rear), ``{body}`` a body
+(carbody, bogieN, wheelsetN), ``{rigid_body}`` a body other than a wheelset, ``{spring}`` an air
+spring's number, ``{element}`` a suspension element's name, ``{wheelset}`` a wheelset's number,
+``{side}`` left or right, ``{axis}`` x, y or z.
+"""
+
+from __future__ import annotations
+
+import string
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One family of channels: ``pattern`` with ``{placeholders}``, its ``unit``, a ``description``
+    and its ``source`` (how the run obtains it)."""
+
+    pattern: str
+    unit: str
+    description: str
+    source: str
+    detail: str | None = None  # a wheel channel: the compiled contact's DETAILS column it reports
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """The placeholders of the pattern, in order."""
+        return tuple(name for _, name, _, _ in string.Formatter().parse(self.pattern) if name)
+
+    def name(self, **values) -> str:
+        """The channel name for the placeholders' ``values``."""
+        return self.pattern.format(**values)
+
+
+_RECORDS = "the compiled kernel's records at the output instants (sensors on the readable path)"
+_WHEELS = "the contact at every solver step, anti-aliased (EN 14363 low pass) to the output rate"
+_JOINT = ("the element's joint, in the bogie's axes (x forward, y left, z up), as Exudyn's "
+          "RigidBodySpringDamper reports it: f = K (d - offset) + D d', positive in tension")
+
+CHANNELS: tuple[Channel, ...] = (
+    Channel("time_s", "s", "time of the output sample", "the solver's output instants"),
+    Channel("floor_{point}_a{axis}_mps2", "m/s^2",
+            "floor acceleration in the carbody frame, static 1 g removed (EN 12299 measuring point; with a "
+            "flexible carbody the elastic modes at the point added)", "a body sensor at the point"),
+    Channel("{body}_lateral_rel_m", "m", "lateral displacement relative to the track frame at its arc length",
+            _RECORDS),
+    Channel("{body}_vertical_rel_m", "m", "vertical displacement relative to the track, from the settled start",
+            _RECORDS),
+    Channel("{body}_roll_rel_rad", "rad", "roll relative to the track", _RECORDS),
+    Channel("{rigid_body}_pitch_rel_rad", "rad", "pitch relative to the track (not for wheelsets: they spin)",
+            _RECORDS),
+    Channel("{body}_yaw_rel_rad", "rad", "yaw of the body's y axis (a wheelset's axle) relative to the track",
+            _RECORDS),
+    Channel("carbody_speed_mps", "m/s", "the carbody's horizontal speed", _RECORDS),
+    Channel("track_arc_length_m", "m", "the carbody's arc length along the track", _RECORDS),
+    Channel("traction_force_n", "N", "the speed holder's force (traction or braking)", _WHEELS),
+    Channel("air_spring{spring}_force_z_n", "N", "the air spring's vertical force (compression positive)", _RECORDS),
+    Channel("air_spring{spring}_compression_z_m", "m", "the air spring's compression from its levelled height",
+            _RECORDS),
+    Channel("air_spring{spring}_deflection_y_m", "m", "the air spring's lateral deflection", _RECORDS),
+    Channel("air_spring{spring}_z2_z_m", "m", "the Haupt & Sedlan element's internal displacement z2",
+            "the state node (the spring's internal states)"),
+    Channel("air_spring{spring}_air_mass_displacement_m", "m",
+            "the displacement of the air mass in the connecting pipe (Berg model with air-mass inertia)",
+            "the state node (the spring's internal states)"),
+    Channel("air_spring{spring}_air_mass_kg", "kg", "the air mass in the bag (pneumatic circuit)",
+            "the pneumatic circuit's states"),
+    Channel("air_spring{spring}_static_gauge_pressure_pa", "Pa",
+            "the bag's static gauge pressure p = m R T / V - p_atm (pneumatic circuit)",
+            "the pneumatic circuit's states"),
+    Channel("{element}_force_{axis}_n", "N", "a suspension element's force", _JOINT),
+    Channel("{element}_displacement_{axis}_m", "m", "a suspension element's deflection", _JOINT),
+    Channel("wheelset{wheelset}_{side}_Y_n", "N", "lateral wheel-rail force Y, track frame", _WHEELS, "Y"),
+    Channel("wheelset{wheelset}_{side}_Q_n", "N", "vertical wheel-rail force Q, track frame", _WHEELS, "Q"),
+    Channel("wheelset{wheelset}_{side}_normal_force_n", "N", "normal force, all contacts of the wheel", _WHEELS,
+            "normal_force"),
+    Channel("wheelset{wheelset}_{side}_longitudinal_creep_force_n", "N", "longitudinal creep force", _WHEELS,
+            "longitudinal_force"),
+    Channel("wheelset{wheelset}_{side}_lateral_creep_force_n", "N", "lateral creep force", _WHEELS,
+            "lateral_force"),
+    Channel("wheelset{wheelset}_{side}_flange_normal_force_n", "N", "normal force of the flange contact", _WHEELS,
+            "flange_normal_force"),
+    Channel("wheelset{wheelset}_{side}_contact_angle_rad", "rad", "contact angle of the contact carrying most load",
+            _WHEELS, "contact_angle"),
+    Channel("wheelset{wheelset}_{side}_contact_lateral_m", "m",
+            "lateral position of the contact carrying most load", _WHEELS, "contact_lateral_m"),
+    Channel("wheelset{wheelset}_{side}_longitudinal_creepage", "1", "longitudinal creepage xi", _WHEELS, "xi"),
+    Channel("wheelset{wheelset}_{side}_lateral_creepage", "1", "lateral creepage eta", _WHEELS, "eta"),
+    Channel("wheelset{wheelset}_{side}_spin_creepage_per_m", "1/m", "spin creepage", _WHEELS, "spin"),
+)
+
+BY_PATTERN = {channel.pattern: channel for channel in CHANNELS}
+WHEEL_CHANNELS = tuple(channel for channel in CHANNELS if channel.detail is not None)
+
+
+def channel(pattern: str) -> Channel:
+    """The catalogue entry of ``pattern`` (KeyError for a pattern not in the catalogue)."""
+    return BY_PATTERN[pattern]
+
+
+def put(channels: dict, units: dict, pattern: str, values, **fields) -> str:
+    """Store ``values`` as the channel ``pattern`` names with ``fields``, with the catalogue's unit; returns
+    the name."""
+    entry = BY_PATTERN[pattern]
+    key = entry.name(**fields)
+    channels[key], units[key] = values, entry.unit
+    return key
+
+
+def names_for(points, bodies, springs: int, circuit: bool, elements, wheelsets: int) -> list[str]:
+    """Every channel name of a model: its floor ``points``, ``bodies`` (names), number of air ``springs``
+    (with a pneumatic ``circuit`` or not), suspension ``elements`` ((name,
+    axes) with axes as assembly.Element.axes) and number of ``wheelsets``. Channels that only some runs
+    carry (the air-mass state, the traction force) are listed whenever the model has the element, so a
+    pattern asking for them is not refused."""
+    values = {
+        "point": list(points), "body": list(bodies),
+        "rigid_body": [body for body in bodies if not body.startswith("wheelset")],
+        "spring": [str(k + 1) for k in range(springs)], "wheelset": [str(k + 1) for k in range(wheelsets)],
+        "side": ["left", "right"], "axis": list("xyz"),
+    }
+    optional = {"air_spring{spring}_air_mass_kg": circuit, "air_spring{spring}_static_gauge_pressure_pa": circuit}
+    names: list[str] = []
+    for entry in CHANNELS:
+        if not optional.get(entry.pattern, True):
+            continue
+        if "element" in entry.fields:
+            names += [entry.name(element=name, axis="xyz"[b]) for name, axes in elements for b, _ in axes]
+            continue
+        combinations: list[dict] = [{}]
+        for field in entry.fields:
+            combinations = [dict(c, **{field: value}) for c in combinations for value in values[field]]
+        names += [entry.name(**c) for c in combinations]
+    return list(dict.fromkeys(names))
+
+
+def markdown_table() -> str:
+    """The catalogue as the Markdown table of docs/vehicle.md."""
+    lines = ["| channel | unit | what it is | from |", "|---|---|---|---|"]
+    lines += [f"| `{c.pattern}` | {c.unit} | {c.description} | {c.source} |" for c in CHANNELS]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,194 @@
+"""The car's physics parameters: plain frozen dataclasses in SI units, no Exudyn.
+
+railsim.config.build fills them from the validated YAML; railsim.vehicle.assembly builds the
+Exudyn model from them. Every optional suspension element is its own small dataclass (None: the
+car has none).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from railsim.airspring.parameters import AirSpringParameters
+
+if TYPE_CHECKING:  # numba modules: imported where the model is built, not to describe it
+    from railsim.airspring.circuit import CircuitParameters
+    from railsim.vehicle.flexible import FlexibleCarbody
+
+GRAVITY = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Body:
+    """A rigid body's mass (kg) and principal moments of inertia (Ixx, Iyy, Izz, kg m^2)."""
+
+    mass: float
+    inertia: tuple
+
+
+@dataclass(frozen=True)
+class LinearSecondary:
+    """Linear secondary springs in place of air springs, per spring: stiffness and damping along
+    x, y, z (N/m, N s/m) and the roll/pitch bending stiffness (N m/rad)."""
+
+    stiffness: tuple
+    damping: tuple
+    bending: float
+
+
+@dataclass(frozen=True)
+class YawDamper:
+    """Yaw dampers, one per bogie side: damping (N s/m), lateral semi-spacing (m) and the end
+    bushes' series stiffness (N/m; None: rigid ends)."""
+
+    damping: float
+    lateral_semi_spacing: float
+    series_stiffness: float | None = None
+
+
+@dataclass(frozen=True)
+class VerticalDamper:
+    """Vertical secondary dampers, one per bogie side: a linear ``damping`` (N s/m) or a
+    ``force_velocity`` table ((velocity m/s, force N) rows), the lateral semi-spacing (m) and the
+    end bushes' series stiffness (N/m; None: rigid ends)."""
+
+    damping: float | None
+    force_velocity: np.ndarray | None
+    lateral_semi_spacing: float
+    series_stiffness: float | None = None
+
+
+@dataclass(frozen=True)
+class BumpStop:
+    """The lateral bump stop between bogie and carbody: (displacement m, force N) points."""
+
+    displacement: tuple
+    force: tuple
+
+    def table(self) -> np.ndarray:
+        """The points as an (n, 2) array."""
+        return np.column_stack([np.asarray(self.displacement, dtype=float), np.asarray(self.force, dtype=float)])
+
+
+def beam_shares(supports, load_at: float = 0.0) -> tuple:
+    """The fractions of a load at x = ``load_at`` that a rigid beam puts on equal springs at x = ``supports``.
+
+    1/n + (x_load - x_mean)(x_i - x_mean) / sum_j (x_j - x_mean)^2: the beam's translation and
+    rotation on equal springs (the fractions sum to 1 and balance the load's moment about any point;
+    exact for springs of equal stiffness). A single support takes the whole load.
+    """
+    count = len(supports)
+    mean = sum(supports) / count
+    spread = sum((x - mean) ** 2 for x in supports)
+    if spread == 0:
+        return tuple(1.0 / count for _ in supports)
+    return tuple(1 / count + (load_at - mean) * (x - mean) / spread for x in supports)
+
+
+@dataclass(frozen=True)
+class CarLayout:
+    """The car's running gear: the bogie centres' x from the carbody's centre of gravity (m, + forward)
+    and, per bogie, its axles' x from the bogie centre (m), each front to back."""
+
+    bogies: tuple  # x of each bogie centre, front to back
+    axles: tuple  # per bogie: the x of its axles from its centre, front to back
+
+    @classmethod
+    def two_bogies(cls, semi_bogie_distance: float, semi_wheelbase: float) -> CarLayout:
+        """Two two-axle bogies at +-semi_bogie_distance, axles at +-semi_wheelbase (the default car)."""
+        axles = (semi_wheelbase, -semi_wheelbase)
+        return cls((semi_bogie_distance, -semi_bogie_distance), (axles, axles))
+
+    @property
+    def wheelsets(self) -> tuple:
+        """(bogie index, x from the bogie centre) of every wheelset, front to back over the car."""
+        return tuple((i, dx) for i, axles in enumerate(self.axles) for dx in axles)
+
+    @property
+    def wheelset_positions(self) -> tuple:
+        """x of every wheelset from the carbody's centre of gravity, front to back (m)."""
+        return tuple(self.bogies[i] + dx for i, dx in self.wheelsets)
+
+
+@dataclass(frozen=True)
+class VehicleParameters:
+    """Plain SI parameters of the car (railsim.config.build.vehicle_parameters fills them from YAML).
+
+    ``layout``: the running gear (CarLayout); None: two two-axle bogies at +-semi_bogie_distance
+    with their axles at +-semi_wheelbase (``running_gear`` gives it either way).
+    """
+
+    wheel_radius: float
+    semi_wheelbase: float
+    semi_bogie_distance: float
+    primary_lateral: float
+    secondary_lateral: float
+    carbody_cg_height: float
+    bogie_cg_height: float
+    secondary_height: float
+    carbody: Body
+    bogie: Body
+    wheelset: Body
+    primary_stiffness: tuple  # per axlebox x, y, z
+    primary_damping: tuple
+    air_spring: AirSpringParameters | None = None
+    linear_secondary: LinearSecondary | None = None
+    lateral_damper: float = 0.0
+    yaw_damper: YawDamper | None = None
+    vertical_damper: VerticalDamper | None = None
+    circuit: CircuitParameters | None = None  # the air springs' pneumatic circuit, or None
+    flexible: FlexibleCarbody | None = None  # the carbody's elastic modes, or None
+    anti_roll_bar: float = 0.0
+    traction_link: float = 0.0
+    bump_stop: BumpStop | None = None
+    layout: CarLayout | None = None  # None: CarLayout.two_bogies(semi_bogie_distance, semi_wheelbase)
+
+    @property
+    def running_gear(self) -> CarLayout:
+        """The car's bogies and axles (``layout``, or the two two-axle bogies of the geometry)."""
+        if self.layout is not None:
+            return self.layout
+        return CarLayout.two_bogies(self.semi_bogie_distance, self.semi_wheelbase)
+
+    @property
+    def weight(self) -> float:
+        gear = self.running_gear
+        return GRAVITY * (self.carbody.mass + len(gear.bogies) * self.bogie.mass
+                          + len(gear.wheelsets) * self.wheelset.mass)
+
+    # The static shares. The carbody's weight, at its centre of gravity (x = 0), goes to the bogies by
+    # beam_shares (equal secondary springs under a rigid carbody), each bogie's load (its carbody share
+    # and its own weight, at its centre) to its axles likewise (equal primary springs). They balance
+    # forces and moments of every body at the design geometry, so the car starts settled with every
+    # spring preloaded by its share. (The wheel loads are summed in kg and multiplied by g last: for
+    # the default car that is bit for bit the weight / 8 it always was.)
+
+    def carbody_shares(self) -> tuple:
+        """The carbody's weight on each bogie (N), front to back."""
+        weight = self.carbody.mass * GRAVITY
+        return tuple(weight * share for share in beam_shares(self.running_gear.bogies))
+
+    def primary_loads(self) -> tuple:
+        """The static load of each primary spring (N, per axlebox), per wheelset front to back."""
+        gear = self.running_gear
+        loads: list[float] = []
+        for carbody_share, axles in zip(self.carbody_shares(), gear.axles):
+            bogie_load = carbody_share + self.bogie.mass * GRAVITY
+            loads.extend(bogie_load * share / 2 for share in beam_shares(axles))
+        return tuple(loads)
+
+    def static_wheel_loads(self) -> tuple:
+        """Q0 per wheel of each wheelset (N), front to back (both wheels of a wheelset alike)."""
+        gear = self.running_gear
+        loads: list[float] = []
+        for carbody_share, axles in zip(beam_shares(gear.bogies), gear.axles):
+            bogie_mass = self.carbody.mass * carbody_share + self.bogie.mass
+            loads.extend(GRAVITY * (bogie_mass * share + self.wheelset.mass) / 2 for share in beam_shares(axles))
+        return tuple(loads)
+
+    def static_wheel_load(self) -> float:
+        """The largest Q0 per wheel (N): the fastest contact modes, the step limit (vehicle/stepping.py)."""
+        return max(self.static_wheel_loads())
