@@ -127,8 +127,14 @@ def tait_bryan(r0, r1, u):
 
 @njit(cache=True, inline="always")
 def _frame(rotations, b, e, first, out):
-    """out = rotations[b] @ M with M the marker rotation at e[first:first + 9] (row-major). Indexing
-    only, no array views (they cost reference counting in the hot loop)."""
+    """out = rotations[b] @ M with M the marker rotation at e[first:first + 9] (row-major); the body's
+    rotation itself where the row flags M as the identity (PLAIN0 / PLAIN1: the same numbers, without
+    the product). Indexing only, no array views (they cost reference counting in the hot loop)."""
+    if e[PLAIN0 if first == ROT0 else PLAIN1] > 0:
+        for i in range(3):
+            for j in range(3):
+                out[i, j] = rotations[b, i, j]
+        return
     for i in range(3):
         for j in range(3):
             out[i, j] = (rotations[b, i, 0] * e[first + j] + rotations[b, i, 1] * e[first + 3 + j]

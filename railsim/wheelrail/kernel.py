@@ -99,7 +99,8 @@ def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start
     (contacts (2, 9), deepest vertical overlap). Normal forces are elastic (no damping).
 
     Overlapping strips are found by walking out from the local minima of the gap at the nearest
-    row of shifts until the overlap ends; each strip's law is interpolated between the rows.
+    row of shifts (or, where a minimum's strip does not overlap, from the deepest overlapping strip
+    within two of it) until the overlap ends; each strip's law is interpolated between the rows.
     ``out``: (2, 9) to write the contacts into (the compiled vehicle kernel's scratch), or None for a new array.
     """
     if out is None:
@@ -134,14 +135,20 @@ def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start
         start = minima[nearest, m]
         if start < 0:
             continue
-        best, best_overlap = -1, 0.0
-        for j in range(max(start - 2, covered + 1), min(start + 3, strips)):  # the deepest strip by the minimum
-            h, _ = _overlap(rail_y, rail_z, origin, inverse_step, wheel_z, u, height, roll, j)
-            if h > best_overlap:
-                best, best_overlap = j, h
+        best = -1
+        if start > covered:  # the minimum's own strip overlaps: its patch is walked from there
+            h, _ = _overlap(rail_y, rail_z, origin, inverse_step, wheel_z, u, height, roll, start)
+            if h > 0.0:
+                best = start
+        if best < 0:  # else the deepest overlapping strip beside it (the gap's minimum moves between the rows)
+            best_overlap = 0.0
+            for j in range(max(start - 2, covered + 1), min(start + 3, strips)):
+                h, _ = _overlap(rail_y, rail_z, origin, inverse_step, wheel_z, u, height, roll, j)
+                if h > best_overlap:
+                    best, best_overlap = j, h
         if best < 0:
             continue
-        for direction in (-1, 1):  # walk out from the deepest strip while the profiles overlap
+        for direction in (-1, 1):  # walk out from that strip while the profiles overlap
             j = best if direction < 0 else best + 1
             while covered < j < strips:
                 h, surface = _overlap(rail_y, rail_z, origin, inverse_step, wheel_z, u, height, roll, j)
