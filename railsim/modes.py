@@ -50,6 +50,8 @@ class LinearSystem:
     flex_kinds: list | None = None  # a flexible carbody: which flexible mode each modal coordinate is
     # the car's bogies front to back, each (bogie name, its wheelsets' names); None: the two-bogie car's
     bogie_groups: list | None = None
+    # the carbodies' names, front to back; None: the one car's "carbody" (a unit: car1_carbody, car2_carbody, ...)
+    carbodies: list | None = None
 
     @functools.cached_property
     def eigen(self):
@@ -248,10 +250,11 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
         return f"carbody {KIND_NAMES[names[dof]] if names is not None else dof}".replace("_", " ")
     bogie_groups = system.bogie_groups or [("bogie1", ("wheelset1", "wheelset2")),
                                            ("bogie2", ("wheelset3", "wheelset4"))]
-    group_of = {"carbody": "carbody"}
+    carbodies = system.carbodies or ["carbody"]
+    group_of = {carbody: carbody for carbody in carbodies}
     for bogie, its_wheelsets in bogie_groups:
         group_of.update({bogie: bogie, **{w: bogie for w in its_wheelsets}})
-    groups: dict[str, dict] = {"carbody": {}, **{bogie: {} for bogie, _ in bogie_groups}}
+    groups: dict[str, dict] = {**{carbody: {} for carbody in carbodies}, **{bogie: {} for bogie, _ in bogie_groups}}
     for (body, dof), value in table.items():
         if body not in group_of:
             continue
@@ -262,16 +265,40 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
         return "air spring internal"
     group = max(sums, key=lambda g: sums[g])
     dof = max(groups[group], key=lambda k: groups[group][k])
-    if group == "carbody":
+    if group in carbodies:
+        label = group.replace("_", " ")  # "carbody", or in a unit "car2 carbody"
         if dof in (1, 3):
-            lateral, roll = _coordinate(mode, system, "carbody", 1), _coordinate(mode, system, "carbody", 3)
+            lateral, roll = _coordinate(mode, system, group, 1), _coordinate(mode, system, group, 3)
             if abs(roll) < 1e-12:
-                return "carbody lateral"
-            centre = (lateral / roll).real  # height of the roll centre over the CG (y_c - phi z = 0)
-            if abs(centre) < 0.2:
-                return "carbody roll"
-            return "carbody lower sway" if centre < 0 else "carbody upper sway"
-        return "carbody " + {0: "longitudinal", 2: "bounce", 4: "pitch", 5: "yaw"}[dof]
+                motion = "lateral"
+            else:
+                centre = (lateral / roll).real  # height of the roll centre over the CG (y_c - phi z = 0)
+                motion = "roll" if abs(centre) < 0.2 else ("lower sway" if centre < 0 else "upper sway")
+        else:
+            motion = {0: "longitudinal", 2: "bounce", 4: "pitch", 5: "yaw"}[dof]
+        return f"{label} {motion}" + _sharing(mode, system, group, dof, carbodies, sums, lambda c: c.split("_")[0])
+    if len(carbodies) > 1:  # a unit: the dominant bogie's car, named among that car's own bogies
+        per_car = len(bogie_groups) // len(carbodies)
+        car = [bogie for bogie, _ in bogie_groups].index(group) // per_car
+        own = bogie_groups[car * per_car:(car + 1) * per_car]
+        return f"car{car + 1} " + _bogie_name(mode, system, table, groups, sums, group, dof, own)
+    return _bogie_name(mode, system, table, groups, sums, group, dof, bogie_groups)
+
+
+def _sharing(mode: Mode, system: LinearSystem, group: str, dof: int, others: list, sums: dict, label) -> str:
+    """" (car2 in phase, ...)" for the ``others`` that share a mode of ``group`` (30 % of its energy), "" if none."""
+    a = _coordinate(mode, system, group, dof)
+    sharing = []
+    for other in others:
+        b = _coordinate(mode, system, other, dof)
+        if other != group and sums[other] > 0.3 * sums[group] and abs(a) > 1e-9 and abs(b) > 1e-9:
+            sharing.append(f"{label(other)} {'in phase' if (a * np.conj(b)).real > 0 else 'anti-phase'}")
+    return f" ({', '.join(sharing)})" if sharing else ""
+
+
+def _bogie_name(mode: Mode, system: LinearSystem, table: dict, groups: dict, sums: dict, group: str, dof: int,
+                bogie_groups: list) -> str:
+    """The name of a mode whose dominant group is the bogie ``group`` (vehicle_name)."""
     wheelsets = dict(bogie_groups)[group]
     motion = {0: "longitudinal", 1: "lateral", 2: "bounce", 3: "roll", 4: "pitch", 5: "yaw"}[dof]
     if dof in (1, 5):
@@ -284,13 +311,8 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
     if dof in (0, 4) and sum(table.get((w, d), 0.0) for w in wheelsets for d in (0, 4)) > 0.8 * sums[group]:
         return "wheelset " + ("longitudinal" if dof == 0 else "spin")
     if len(bogie_groups) != 2:
-        a = _coordinate(mode, system, group, dof)
-        sharing = []
-        for other, _ in bogie_groups:
-            b = _coordinate(mode, system, other, dof)
-            if other != group and sums[other] > 0.3 * sums[group] and abs(a) > 1e-9 and abs(b) > 1e-9:
-                sharing.append(f"{other} {'in phase' if (a * np.conj(b)).real > 0 else 'anti-phase'}")
-        return f"{group} {motion}" + (f" ({', '.join(sharing)})" if sharing else "")
+        return f"{group} {motion}" + _sharing(mode, system, group, dof, [b for b, _ in bogie_groups], sums,
+                                              lambda b: b)
     (first, _), (second, _) = bogie_groups
     other = second if group == first else first
     if sums[other] > 0.3 * sums[group]:
@@ -336,18 +358,24 @@ def linear_vehicle(spec, speed: float, how: Linearisation = Linearisation()):
 
 
 def bogie_groups(model) -> list:
-    """(bogie name, its wheelsets' names) of each bogie of an assembled car, front to back (for vehicle_name)."""
-    groups, number = [], 0
-    for i, axles in enumerate(model.parameters.running_gear.axles):
-        groups.append((f"bogie{i + 1}", tuple(f"wheelset{number + k + 1}" for k in range(len(axles)))))
-        number += len(axles)
+    """(bogie name, its wheelsets' names) of each bogie of an assembled car (a unit: of all its cars, numbered
+    over the unit), front to back (for vehicle_name)."""
+    groups: list = []
+    number = 0
+    for _ in range(model.parameters.cars):
+        for axles in model.parameters.running_gear.axles:
+            groups.append((f"bogie{len(groups) + 1}", tuple(f"wheelset{number + k + 1}" for k in range(len(axles)))))
+            number += len(axles)
     return groups
 
 
 def vehicle_labels(model) -> list:
-    bodies = {"carbody": model.carbody["node"]}
-    bodies.update({f"bogie{i + 1}": b["node"] for i, b in enumerate(model.bogies)})
-    bodies.update({f"wheelset{i + 1}": w["node"] for i, w in enumerate(model.wheelsets)})
+    if model.bodies:  # the model's own names (assembly.body_names)
+        bodies = {name: body["node"] for name, body in model.bodies}
+    else:
+        bodies = {"carbody": model.carbody["node"]}
+        bodies.update({f"bogie{i + 1}": b["node"] for i, b in enumerate(model.bogies)})
+        bodies.update({f"wheelset{i + 1}": w["node"] for i, w in enumerate(model.wheelsets)})
     if model.flex_node is not None:
         bodies["carbody_flex"] = model.flex_node
     return body_labels(model.mbs, bodies)
@@ -362,6 +390,8 @@ def vehicle_modes(spec, speed: float, how: Linearisation = Linearisation(), max_
     if model.parameters.flexible is not None:  # which flexible mode each modal coordinate is
         system.flex_kinds = [mode.kind for mode in model.parameters.flexible.modes]
     system.bogie_groups = bogie_groups(model)
+    if model.parameters.unit is not None:
+        system.carbodies = [name for name, _ in model.bodies[:model.parameters.cars]]
     return eigenmodes(system, max_frequency, vehicle_name), system, conicity
 
 

@@ -54,7 +54,8 @@ def model_channels(model) -> list[str]:
     extraction writes by)."""
     from railsim import channels as catalogue
 
-    bodies = (["carbody"] + [f"bogie{i + 1}" for i in range(len(model.bogies))]
+    bodies = ([name for name, _ in model.bodies] if getattr(model, "bodies", None)
+              else ["carbody"] + [f"bogie{i + 1}" for i in range(len(model.bogies))]
               + [f"wheelset{k + 1}" for k in range(len(model.wheelsets))])
     elements, air_elements = [], 0
     for element in getattr(model, "suspension", []):

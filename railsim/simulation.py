@@ -121,7 +121,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     contact = contact_parameters(scenario.vehicle)
     irregularities = build_irregularities(scenario.track)
     explicit = scenario.solver.integrator == "RK44"
-    axles = params.running_gear.wheelset_positions  # from the carbody's centre, front to back
+    axles = params.unit_wheelset_positions  # from (car 1's) carbody's centre, front to back
     front, rear = axles[0], -axles[-1]  # how far the front and the rear wheelset lie from it
     x0 = rear + 5.0  # the rear wheelset 5 m into the track
     fade_start = x0 + front + 5.0  # the irregularities fade in over 50 m from here
@@ -158,12 +158,15 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     period = 1.0 / rate
     store = dict(storeInternal=True, writeToFile=False)
     sensors = {}
-    for name, local in model.comfort_points:
-        sensors[f"floor_{name}_acc"] = mbs.AddSensor(ii.SensorBody(bodyNumber=model.carbody["body"],
+    for (name, local), body in zip(model.comfort_points, model.comfort_bodies):
+        sensors[f"floor_{name}_acc"] = mbs.AddSensor(ii.SensorBody(bodyNumber=body["body"],
                                                                    localPosition=list(local),
                                                                    outputVariableType=_OVT.Acceleration, **store))
     sensors["carbody_rot"] = mbs.AddSensor(ii.SensorNode(nodeNumber=model.carbody["node"],
                                                          outputVariableType=_OVT.RotationMatrix, **store))
+    for c, body in enumerate(model.carbodies[1:]):  # a unit's other carbodies (their floor points' frames)
+        sensors[f"carbody{c + 2}_rot"] = mbs.AddSensor(ii.SensorNode(nodeNumber=body["node"],
+                                                                     outputVariableType=_OVT.RotationMatrix, **store))
     if model.flex_node is not None:
         sensors["carbody_modes_acc"] = mbs.AddSensor(ii.SensorNode(nodeNumber=model.flex_node,
                                                                    outputVariableType=_OVT.Coordinates_tt, **store))
@@ -223,8 +226,8 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         state["next"] += period
         if not np.all(np.isfinite(mbs_.GetNodeOutput(model.carbody["node"], _OVT.Position))):
             return f"the solution diverged (NaN) at t = {t:.3f} s"
-        for item, limit in model.bump_stops:
-            deflection = mbs_.GetObjectOutput(item, _OVT.DisplacementLocal)[1]
+        for item, limit, axis in model.bump_stops:
+            deflection = mbs_.GetObjectOutput(item, _OVT.DisplacementLocal)[axis]
             if abs(deflection) > limit:
                 return (f"a bump stop is pressed {abs(deflection) * 1e3:.1f} mm, beyond its last tabulated point, "
                         f"at t = {t:.3f} s")
@@ -316,7 +319,9 @@ def _track_summary(model, scenario) -> dict:
 
 
 def body_list(model) -> list:
-    """(name, body) of every body, carbody first, as the channels name them."""
+    """(name, body) of every body, carbodies first, as the channels name them (assembly.body_names)."""
+    if model.bodies:
+        return list(model.bodies)
     return ([("carbody", model.carbody)] + [(f"bogie{i + 1}", b) for i, b in enumerate(model.bogies)]
             + [(f"wheelset{k + 1}", w) for k, w in enumerate(model.wheelsets)])
 
@@ -413,10 +418,14 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
         n = min(n, len(model.compiled.recorded_outputs()))
     times = rot[:n, 0]
     put(channels, units, "time_s", times)
-    rotations = rot[:n, 1:10].reshape(n, 3, 3)
+    frames_of = {id(model.carbody): rot[:n, 1:10].reshape(n, 3, 3)}
+    for c, body in enumerate(model.carbodies[1:]):
+        frames_of[id(body)] = mbs.GetSensorStoredData(sensors[f"carbody{c + 2}_rot"])[:n, 1:10].reshape(n, 3, 3)
     gravity = np.array([0.0, 0.0, GRAVITY])
     modal = mbs.GetSensorStoredData(sensors["carbody_modes_acc"])[:n, 1:] if "carbody_modes_acc" in sensors else None
-    for p, (name, _) in enumerate(model.comfort_points):
+    bodies = model.comfort_bodies or [model.carbody] * len(model.comfort_points)
+    for p, ((name, _), carbody) in enumerate(zip(model.comfort_points, bodies)):
+        rotations = frames_of[id(carbody)]
         acc = mbs.GetSensorStoredData(sensors[f"floor_{name}_acc"])[:n, 1:4]
         # what a floor accelerometer in the carbody frame senses, less the static 1 g
         body = np.einsum("nji,nj->ni", rotations, acc + gravity) - gravity
@@ -425,6 +434,7 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
         for axis, column in zip("xyz", body.T):
             put(channels, units, "floor_{point}_a{axis}_mps2", column, point=name, axis=axis)
     arc = None
+    lead = body_list(model)[0][0]  # the (front) carbody: the speed and arc length
     for name, (pos, vel, rotation) in _body_states(model, sensors, n).items():
         relative = track_relative(pos, rotation, frames)
         put(channels, units, "{body}_lateral_rel_m", relative["lateral"], body=name)
@@ -433,7 +443,7 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
         if not name.startswith("wheelset"):
             put(channels, units, "{rigid_body}_pitch_rel_rad", relative["pitch"], rigid_body=name)
         put(channels, units, "{body}_yaw_rel_rad", relative["yaw"], body=name)
-        if name == "carbody":
+        if name == lead:
             arc = relative["arc"]
             put(channels, units, "carbody_speed_mps", np.hypot(vel[:, 0], vel[:, 1]))
     put(channels, units, "track_arc_length_m", arc)
@@ -526,10 +536,10 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         "wall_time_s": wall,
         "real_time_factor": simulated / wall if wall > 0 else None,
         "speed_mps": scenario.speed,
-        "vehicle_weight_n": params.weight,
+        "vehicle_weight_n": params.unit_weight,
         "irregularity_seed": irregularities.seed if irregularities is not None else None,
     }
-    q_columns = [f"wheelset{k}_{side}_Q_n" for k in range(1, len(params.running_gear.wheelsets) + 1)
+    q_columns = [f"wheelset{k}_{side}_Q_n" for k in range(1, len(params.unit_wheelset_positions) + 1)
                  for side in ("left", "right")]
     if all(c in channels for c in q_columns):
         summary["static_wheel_loads_n"] = [float(channels[c][0]) for c in q_columns]
@@ -538,7 +548,7 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         summary["speed_held"] = {"min_mps": float(np.min(speed)), "max_mps": float(np.max(speed)),
                                  "max_traction_force_n": float(np.max(np.abs(channels.get("traction_force_n", [0.0]))))}
     points = {}
-    for name in ("front", "centre", "rear"):
+    for name in floor_points(channels):
         key = f"floor_{name}_a"
         if f"{key}x_mps2" not in channels:
             continue
@@ -565,7 +575,7 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         names = [f"wheelset{k // 2 + 1}_{'left' if k % 2 == 0 else 'right'}" for k in range(wheels)]
         try:
             result = safety.en14363(solver_rate["time_s"], distance, solver_rate["Y"], q,
-                                    np.repeat(params.static_wheel_loads(), 2), names,
+                                    np.repeat(params.unit_wheel_loads(), 2), names,
                                     [f"wheelset{k + 1}" for k in range(wheels // 2)],
                                     zone_start_m=min(zone_start_m, 0.5 * float(distance[-1])),
                                     speed_kmh=scenario.speed * 3.6, series=plot_series)
@@ -574,6 +584,13 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         except ValueError as error:
             summary["safety"] = {"en14363": None, "error": str(error)}
     return summary
+
+
+def floor_points(channels) -> list:
+    """The floor measuring points of a run's channels, in the model's order: front, centre, rear; in a
+    unit car1_front .. carN_rear (the points of floor_<point>_ax_mps2)."""
+    return [key[len("floor_"):-len("_ax_mps2")] for key in channels
+            if key.startswith("floor_") and key.endswith("_ax_mps2")]
 
 
 def run_scenario(path, output_dir, overrides=(), progress: bool = True) -> dict:
@@ -596,7 +613,7 @@ def run_resolved(scenario: ScenarioInput, resolved: dict, output_dir, progress: 
     summary["software"] = results.software_versions()
     results.write_yaml(output / "scenario.resolved.yaml", resolved)
     floor = result.channels
-    for name in ("front", "centre", "rear"):
+    for name in floor_points(floor):
         if f"floor_{name}_ax_mps2" in floor:
             results.write_csv(output / f"floor_accelerations_{name}.csv", ("time_s", "ax_mps2", "ay_mps2", "az_mps2"),
                               [[float(v) for v in row] for row in zip(floor["time_s"], floor[f"floor_{name}_ax_mps2"],

@@ -28,7 +28,10 @@ from railsim.vehicle.parameters import (
     Body,
     BumpStop,
     CarLayout,
+    Coupler,
+    GangwayDamper,
     LinearSecondary,
+    UnitParameters,
     VehicleParameters,
     VerticalDamper,
     YawDamper,
@@ -143,7 +146,18 @@ def vehicle_parameters(spec: VehicleInput) -> VehicleParameters:
                   if spec.carbody.flexible is not None else None),
         anti_roll_bar=s.anti_roll_bar, traction_link=s.traction_link,
         bump_stop=BumpStop(tuple(s.bump_stop.displacement), tuple(s.bump_stop.force)) if s.bump_stop else None,
-        layout=layout)
+        layout=layout, unit=_unit(spec.unit))
+
+
+def _unit(spec) -> UnitParameters | None:
+    if spec is None:
+        return None
+    c = spec.coupler
+    assert c is not None  # the schema asks a unit for a coupler
+    coupler = Coupler(c.slack, tuple(c.stiffness.displacement), tuple(c.stiffness.force), c.damping)
+    gangway = (GangwayDamper(spec.gangway_damper.lateral, spec.gangway_damper.yaw)
+               if spec.gangway_damper is not None else None)
+    return UnitParameters(spec.cars, spec.car_spacing, coupler, gangway)
 
 
 def _vertical_damper(spec) -> VerticalDamper | None:

@@ -38,6 +38,7 @@ from railsim.config.validation import (
     MassPerLength,
     MomentOfInertia,
     Pressure,
+    RotationalDamping,
     RotationalStiffness,
     Stiffness,
     Strict,
@@ -805,6 +806,58 @@ class LayoutInput(Strict):
         return bogies
 
 
+class CouplerStiffness(Strict):
+    """The coupler's force (N) against its travel beyond the slack (m), the same in buff and draw: a table
+    from (0, 0), both columns increasing; linear between the points, the last slope continued beyond."""
+
+    displacement: list[Annotated[Length, Field(ge=0, le=0.5)]] = Field(min_length=2, max_length=1000)
+    force: list[Annotated[Force, Field(ge=0, le=1e8)]] = Field(min_length=2, max_length=1000)
+
+    @model_validator(mode="after")
+    def _curve(self):
+        if len(self.displacement) != len(self.force):
+            raise ValueError("displacement and force need the same number of points")
+        if self.displacement[0] != 0 or self.force[0] != 0:
+            raise ValueError("the table starts at displacement 0 with force 0 (the end of the slack)")
+        if any(b <= a for a, b in zip(self.displacement, self.displacement[1:])):
+            raise ValueError("displacement must increase")
+        if any(b <= a for a, b in zip(self.force, self.force[1:])):
+            raise ValueError("force must increase with displacement (a coupler's curve is monotonic)")
+        return self
+
+
+class CouplerInput(Strict):
+    """The coupler between two consecutive carbodies, along x, at the carbodies' centre-of-gravity height
+    midway between their centres: free within +-slack, then the stiffness table, and a linear damping."""
+
+    slack: Annotated[Length, Field(ge=0, le=0.2)] = 0.0
+    stiffness: CouplerStiffness
+    damping: Annotated[Damping, Field(ge=0, le=1e8)] = 0.0
+
+
+class GangwayDamperInput(Strict):
+    """Inter-car dampers between two consecutive carbodies (at the coupler's point): lateral and yaw damping."""
+
+    lateral: Annotated[Damping, Field(ge=0, le=1e8)] = 0.0
+    yaw: Annotated[RotationalDamping, Field(ge=0, le=1e9)] = 0.0
+
+
+class UnitInput(Strict):
+    """A unit of identical cars coupled in a row, car 1 in front."""
+
+    cars: int = Field(ge=2, le=8, strict=True)
+    car_spacing: Annotated[Length, Field(gt=0, le=100)]  # carbody centre to carbody centre
+    coupler: CouplerInput | None = None
+    gangway_damper: GangwayDamperInput | None = None
+
+    @model_validator(mode="after")
+    def _coupled(self):
+        if self.coupler is None:
+            raise ValueError("coupler: a unit needs a coupler between its cars (cars with no coupling between "
+                             "them are not a unit)")
+        return self
+
+
 def _metres(values) -> str:
     return "[" + ", ".join(f"{value:g} m" for value in values) + "]"
 
@@ -821,6 +874,8 @@ class VehicleInput(Strict):
     contact: ContactInput = ContactInput()
     # the bogies and their axles; None: two two-axle bogies at +-semi_bogie_distance, +-semi_wheelbase
     layout: LayoutInput | None = None
+    # several identical cars coupled in a row (docs/vehicle.md, "Units of several cars"); None: one car
+    unit: UnitInput | None = None
 
     @model_validator(mode="after")
     def _flexible_covers_the_bogies(self):
@@ -838,6 +893,26 @@ class VehicleInput(Strict):
             a, lb = self.geometry.semi_wheelbase, self.geometry.semi_bogie_distance
             return [lb + a, lb - a, -lb + a, -lb - a]
         return [bogie.x + dx for bogie in self.layout.bogies for dx in bogie.axles]
+
+    def unit_wheelset_positions(self) -> list[float]:
+        """x of every wheelset of the unit from car 1's centre of gravity, front to back (m); one car: its own."""
+        axles = self.wheelset_positions()
+        cars, spacing = (self.unit.cars, self.unit.car_spacing) if self.unit is not None else (1, 0.0)
+        return [x - car * spacing for car in range(cars) for x in axles]
+
+    @model_validator(mode="after")
+    def _cars_apart(self):
+        if self.unit is None:
+            return self
+        axles = self.wheelset_positions()
+        length = axles[0] - axles[-1]
+        if self.unit.car_spacing - length < 2 * self.geometry.wheel_radius:
+            raise ValueError(f"unit.car_spacing {self.unit.car_spacing:g} m: the cars' wheelsets would overlap (a "
+                             f"car's wheelsets span {length:g} m; the spacing must exceed that by a wheel's diameter, "
+                             f"{2 * self.geometry.wheel_radius:g} m)")
+        if self.carbody.flexible is not None or self.secondary.circuit is not None:
+            raise ValueError("unit: a flexible carbody or a pneumatic circuit is built for one car only")
+        return self
 
     @model_validator(mode="after")
     def _wheels_apart(self):
@@ -922,7 +997,7 @@ class ScenarioInput(Strict):
     def length_needed(self) -> float:
         """Track a run needs, m: the distance run plus the car's length twice and 15 m (the car starts with its
         rear wheelset 5 m into the track, simulation.simulate)."""
-        axles = self.vehicle.wheelset_positions()
+        axles = self.vehicle.unit_wheelset_positions()  # a unit: all its cars'
         return self.speed * self.run_time + 2 * (axles[0] - axles[-1]) + 15
 
 

@@ -47,6 +47,7 @@ ForcePerRadian = Annotated[float, unit("N/rad")]
 Stiffness = Annotated[float, unit("N/m")]
 Damping = Annotated[float, unit("N*s/m")]
 RotationalStiffness = Annotated[float, unit("N*m/rad")]
+RotationalDamping = Annotated[float, unit("N*m*s/rad")]
 SectionStiffness = Annotated[float, unit("N*m**2")]  # EI, GJ
 Velocity = Annotated[float, unit("m/s")]
 Frequency = Annotated[float, unit("Hz")]

@@ -158,6 +158,9 @@ def animate_channels(channels: dict, geometry: Geometry, output, *, fps: float =
     if "time_s" not in channels or len(channels["time_s"]) < 2:
         raise InputError("the run has no time series to animate (time_s with at least two samples)")
     time = np.asarray(channels["time_s"], dtype=float)
+    if not any(name.startswith("carbody_") for name in channels):  # a unit (vehicle.unit): car 1 is drawn
+        channels = {**channels, **{"carbody_" + name.removeprefix("car1_carbody_"): values
+                                   for name, values in channels.items() if name.startswith("car1_carbody_")}}
     layout = _layout(geometry)
     bodies = tuple(layout)
     present = [body for body in bodies if any(f"{body}_{motion}" in channels for motion in MOTIONS)]

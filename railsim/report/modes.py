@@ -23,14 +23,22 @@ def _outlines(spec) -> dict:
         axles = (g.semi_wheelbase, -g.semi_wheelbase)
         gear = [(g.semi_bogie_distance, axles), (-g.semi_bogie_distance, axles)]
     reach = max(abs(xb + dx) for xb, axles in gear for dx in axles)  # the farthest axle from the carbody centre
-    bodies = {"carbody": (0.0, g.carbody_cg_height, reach + 2.0, CARBODY_HALF_WIDTH, 1.2, 0.6)}
-    number = 0
-    for i, (xb, axles) in enumerate(gear):
-        bodies[f"bogie{i + 1}"] = (xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
-                                   g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
-        for dx in axles:
-            number += 1
-            bodies[f"wheelset{number}"] = (xb + dx, r0, r0, 0.75, r0, 0.0)
+    unit = getattr(spec, "unit", None)  # a unit: every car, car 1 at x = 0, named as the model names them
+    cars, spacing = (unit.cars, unit.car_spacing) if unit is not None else (1, 0.0)
+    bodies = {}
+    bogie, number = 0, 0
+    for car in range(cars):
+        shift = -car * spacing
+        half = min(reach + 2.0, spacing / 2 - 0.1) if unit is not None else reach + 2.0
+        name = f"car{car + 1}_carbody" if unit is not None else "carbody"
+        bodies[name] = (shift, g.carbody_cg_height, half, CARBODY_HALF_WIDTH, 1.2, 0.6)
+        for xb, axles in gear:
+            bogie += 1
+            bodies[f"bogie{bogie}"] = (shift + xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
+                                       g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
+            for dx in axles:
+                number += 1
+                bodies[f"wheelset{number}"] = (shift + xb + dx, r0, r0, 0.75, r0, 0.0)
     return bodies
 
 
@@ -57,7 +65,7 @@ def plot_mode_shapes(found, system, spec, output) -> None:
         side, top, end = figure.subplots(3, 1, gridspec_kw={"height_ratios": [1, 1, 1]})
         for body, (x, z, hl, hw, hh, lift) in outlines.items():
             d = shapes.get(body, np.zeros(6)) * scale
-            colour = "C0" if body == "carbody" else ("C1" if body.startswith("bogie") else "C2")
+            colour = "C0" if body.endswith("carbody") else ("C1" if body.startswith("bogie") else "C2")
             for axes, (u0, v0, hu, hv, du, dv, angle, sign, offset) in (
                     (side, (x, z, hl, hh, d[0], d[2], d[4], -1.0, lift)),   # pitch turns x into -z
                     (top, (x, 0.0, hl, hw, d[0], d[1], d[5], 1.0, 0.0)),    # yaw turns x into +y

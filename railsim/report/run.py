@@ -41,7 +41,8 @@ def write_report(result, summary, output):
     c = result.channels
     t = c["time_s"]
     images = []
-    points = [p for p in ("front", "centre", "rear") if f"floor_{p}_az_mps2" in c]
+    points = [key[len("floor_"):-len("_az_mps2")] for key in c  # the model's points (a unit: car1_front, ...)
+              if key.startswith("floor_") and key.endswith("_az_mps2")]
     _plot(output / "floor_accelerations.png",
           [(f"floor a{axis} [m/s²]", [(p, t, c[f"floor_{p}_a{axis}_mps2"]) for p in points]) for axis in "xyz"],
           "Carbody floor accelerations (carbody frame, static g removed)")

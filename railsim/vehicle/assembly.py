@@ -1,5 +1,6 @@
 """Assembly of the car in Exudyn: one carbody on its bogies, each bogie on its wheelsets
-(VehicleParameters.running_gear: by default two bogies of two wheelsets).
+(VehicleParameters.running_gear: by default two bogies of two wheelsets); or a unit of identical
+such cars in a row with couplers and gangway dampers between them (VehicleParameters.unit).
 
 Bodies are rigid 6-DOF; wheelsets spin at the running speed. Static preloads are built in, so
 the vehicle starts settled on ideal track: every spring carries its share of the weight at the
@@ -53,12 +54,15 @@ class VehicleModel:
     # its Exudyn connector in ``items`` (name -> object number)
     suspension: list = field(default_factory=list)
     items: dict = field(default_factory=dict)
-    bump_stops: list = field(default_factory=list)  # (object, largest tabulated displacement), readable path
+    bump_stops: list = field(default_factory=list)  # (object, largest tabulated displacement, axis), readable path
     symbolic: list = field(default_factory=list)  # symbolic user functions, kept alive with the model
     compiled: CompiledForces | None = None  # the contact and/or the air springs, where compiled
     track: TrackLumped | None = None  # under the wheelsets, or None (rigid rails)
     flex_node: int | None = None  # the flexible carbody's modal node (NodeGenericODE2), or None
     comfort_shapes: np.ndarray | None = None  # its mode shapes at the comfort points (points, modes, 6)
+    carbodies: list = field(default_factory=list)  # every car's carbody, front to back (one car: [carbody])
+    bodies: list = field(default_factory=list)  # (name, body) of every rigid body in slot order, as channels name them
+    comfort_bodies: list = field(default_factory=list)  # the carbody of each comfort point
 
 BOGIE_AXES = ((0, 1.0), (1, 1.0), (2, 1.0))
 AXLE_JOINT_AXES = ((1, 1.0), (0, -1.0), (2, 1.0))  # joint x = bogie y, joint y = -bogie x
@@ -166,13 +170,14 @@ def _table_damper(mbs, marker0, marker1, axis: int, table: np.ndarray) -> int:
                                                   springForceTorqueUserFunction=force))
 
 
-def _bump_stop(mbs, marker_bogie, marker_carbody, displacements, forces):
-    """Lateral bump stop: force against clearance from a table, as a symbolic (compiled) user function.
+def _bump_stop(mbs, marker_bogie, marker_carbody, displacements, forces, axis=1, viscous=0.0):
+    """Bump stop: force against clearance from a table, as a symbolic (compiled) user function.
 
     Linear interpolation of the table written as ramps, F(a) = F_0 + sum_i c_i max(a - a_i, 0) with
-    c_i the change of slope at a_i, a = |y|, and the force's sign that of y. Beyond the table's last
-    point the last slope continues (np.interp would hold the value; the run stops there anyway).
-    Returns the connector and the symbolic function (to be kept alive).
+    c_i the change of slope at a_i, a = |d|, d the joint's displacement along ``axis`` (1: lateral, the
+    bump stop's; 0: a coupler's), and the force's sign that of d, plus ``viscous`` (N s/m) times its rate.
+    Beyond the table's last point the last slope continues (np.interp would hold the value; the run
+    stops there anyway). Returns the connector and the symbolic function (to be kept alive).
     """
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
@@ -184,12 +189,14 @@ def _bump_stop(mbs, marker_bogie, marker_carbody, displacements, forces):
     ramps = [(float(x), float(c)) for x, c in zip(xs[:-1], changes) if c != 0.0]
 
     def force(mbs_, t, item, d, rotation, velocity, omega, stiffness, damping, rot0, rot1, offset):
-        y = d[1]
+        y = d[axis]
         a = esym.abs(y)
         total = f0 + 0.0 * a
         for x, c in ramps:
             total = total + c * esym.max(a - x, 0.0)
-        return [0.0, esym.sign(y) * total, 0.0, 0.0, 0.0, 0.0]
+        f = [0.0] * 6
+        f[axis] = esym.sign(y) * total + viscous * velocity[axis] if viscous else esym.sign(y) * total
+        return f
 
     item = mbs.AddObject(ii.RigidBodySpringDamper(markerNumbers=[marker_bogie, marker_carbody],
                                                   stiffness=np.zeros((6, 6)), damping=np.zeros((6, 6)), offset=[0] * 6))
@@ -289,9 +296,10 @@ def _table_damper_connector(mbs, m0: int, m1: int, element: Element, model: Vehi
 
 def _bump_stop_connector(mbs, m0: int, m1: int, element: Element, model: VehicleModel) -> int:
     assert element.table is not None
-    item, keep = _bump_stop(mbs, m0, m1, element.table[:, 0], element.table[:, 1])
+    damping = float(element.damping[element.axis, element.axis]) if element.damping is not None else 0.0
+    item, keep = _bump_stop(mbs, m0, m1, element.table[:, 0], element.table[:, 1], element.axis, damping)
     model.symbolic.append(keep)
-    model.bump_stops.append((item, float(element.table[-1, 0])))
+    model.bump_stops.append((item, float(element.table[-1, 0]), element.axis))
     return item
 
 
@@ -361,10 +369,13 @@ def _air_spring_at(p: VehicleParameters, load: float):
     return air.with_tilt_estimate(AIR_SPRING_HEIGHT, load)
 
 
-def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: list, wheelset_z: list) -> list:
+def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: list, wheelset_z: list,
+                first_bogie: int = 0, first_wheelset: int = 0) -> list:
     """The car's suspension elements, in the kernel's order: per bogie, front to back, its primary
     springs (its wheelsets front to back, left then right), its secondary springs, its other elements.
-    ``wheelset_z``: each wheelset's height at its static approach."""
+    ``wheelset_z``: each wheelset's height at its static approach. In a unit, ``first_bogie`` and
+    ``first_wheelset`` are the car's first bogie's and wheelset's indices over the unit (the names count
+    over the unit, front to back)."""
     r0, gear = p.wheel_radius, p.running_gear
     carbody_shares = p.carbody_shares()  # per bogie
     primary_loads = p.primary_loads()  # per axlebox, per wheelset
@@ -375,18 +386,20 @@ def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: li
     centre_local_z = bottom_local_z + p.bogie_cg_height - p.carbody_cg_height  # the carbody at the bogie's level
     elements = []
     number = 0  # wheelsets so far (they are numbered front to back over the car)
-    for i, (xb, bogie) in enumerate(zip(gear.bogies, bogies)):
-        spring_load = carbody_shares[i] / 2  # per bogie side
-        for dx in gear.axles[i]:
+    for car_bogie, (xb, bogie) in enumerate(zip(gear.bogies, bogies)):
+        i = car_bogie + first_bogie  # over the unit (the names)
+        spring_load = carbody_shares[car_bogie] / 2  # per bogie side
+        for dx in gear.axles[car_bogie]:
             ws = wheelsets[number]
             gap = r0 - wheelset_z[number]  # the wheelset's marker lies this much below the bogie's
-            primary_load = primary_loads[number]
+            primary_load = primary_loads[number]  # (the car's own wheelset index)
             number += 1
+            name_number = number + first_wheelset
             for side in (1.0, -1.0):
                 # on the axle's axis (spin-free); the marker frames turn the axle (body y) into their x axis,
                 # so that in the joint the wheelset's spin is the first Tait-Bryan angle (never singular)
                 elements.append(Element(
-                    f"primary{number}_{'left' if side > 0 else 'right'}", el.LINEAR, bogie, ws,
+                    f"primary{name_number}_{'left' if side > 0 else 'right'}", el.LINEAR, bogie, ws,
                     (dx, side * p.primary_lateral, r0 - p.bogie_cg_height), (0, side * p.primary_lateral, 0),
                     AXLE_AS_X, AXLE_AS_X, np.diag([ky, kx, kz, 0, 0, 0]), np.diag([cy, cx, cz, 0, 0, 0]),
                     (0.0, 0.0, -gap - primary_load / kz, 0, 0, 0), AXLE_JOINT_AXES))  # pushes the wheelset down
@@ -443,7 +456,8 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
                   builtin_contact: tuple | None = None, frames=None, spin: bool = True,
                   compiled: bool = True, track=None, speed_hold: float | None = None,
                   native_dispatch: bool | None = None) -> VehicleModel:
-    """The car with its centre at x = x0 on the track, moving at ``speed``.
+    """The car with its centre at x = x0 on the track, moving at ``speed`` (a unit: car 1's centre, the other
+    cars behind it).
 
     ``spin=False`` builds spin-free wheelset bodies (their frames do not turn with the wheels; the
     contact adds the rolling speed / r0, and a load the gyroscopic moment of that spin): the form
@@ -467,26 +481,33 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
     v = (speed, 0.0, 0.0)
     in_kernel = compiled and explicit
     exudyn_gravity = not in_kernel  # gravity as Exudyn loads on the readable path, in the compiled kernel otherwise
-    carbody = _add_body(mbs, p.carbody, (x0, 0, p.carbody_cg_height), v, (0, 0, 0), explicit, exudyn_gravity)
-    wheel_loads = p.static_wheel_loads()  # per wheelset, front to back
+    carbodies = [_add_body(mbs, p.carbody, (x0 + offset, 0, p.carbody_cg_height), v, (0, 0, 0), explicit,
+                           exudyn_gravity) for offset in p.car_offsets]  # one per car, car 1 (at x0) in front
+    carbody = carbodies[0]
+    car_loads = p.static_wheel_loads()  # per wheelset of a car, front to back
+    wheel_loads = p.unit_wheel_loads()  # per wheelset of the unit
     # a creep law without a compiled form runs on the readable contact (wheelrail.laws; slow, and it says so)
     compiled_contact = in_kernel and frames is None and builtin_contact is None and contact.compiled
     on_track = track if (compiled_contact or builtin_contact is not None) else None
     # each centred wheelset sinks into the rails by its static approach, and the rails by the track's deflection
-    wheelset_z = [r0 - model.static_approach(q) - (on_track.static_deflection(q) if on_track is not None else 0.0)
-                  for q in wheel_loads]
+    car_z = [r0 - model.static_approach(q) - (on_track.static_deflection(q) if on_track is not None else 0.0)
+             for q in car_loads]  # per wheelset of a car (every car alike)
+    wheelset_z = car_z * p.cars
     bogies: list[dict] = []
     wheelsets: list[dict] = []
     elements: list = []  # WheelRailElement per wheelset, or the CompiledForces carrying their contact
-    for xb, axles in zip(gear.bogies, gear.axles):
-        bogies.append(_add_body(mbs, p.bogie, (x0 + xb, 0, p.bogie_cg_height), v, (0, 0, 0), explicit, exudyn_gravity))
-        for dx in axles:
-            ws = _add_body(mbs, p.wheelset, (x0 + xb + dx, 0, wheelset_z[len(wheelsets)]), v,
-                           (0, speed / r0 if spin else 0.0, 0), explicit, exudyn_gravity)
-            wheelsets.append(ws)
-            if not spin:
-                _gyroscopic_torque(mbs, ws, p.wheelset.inertia[1], speed / r0)
-    for slot, body in enumerate([carbody, *bogies, *wheelsets]):
+    for offset in p.car_offsets:
+        for xb, axles in zip(gear.bogies, gear.axles):
+            bogies.append(_add_body(mbs, p.bogie, (x0 + offset + xb, 0, p.bogie_cg_height), v, (0, 0, 0), explicit,
+                                    exudyn_gravity))
+            for dx in axles:
+                ws = _add_body(mbs, p.wheelset, (x0 + offset + xb + dx, 0, wheelset_z[len(wheelsets)]), v,
+                               (0, speed / r0 if spin else 0.0, 0), explicit, exudyn_gravity)
+                wheelsets.append(ws)
+                if not spin:
+                    _gyroscopic_torque(mbs, ws, p.wheelset.inertia[1], speed / r0)
+    names = body_names(p)
+    for slot, body in enumerate([*carbodies, *bogies, *wheelsets]):
         body["slot"] = slot
     track_nodes = []
     for k, ws in enumerate(wheelsets):
@@ -508,14 +529,21 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             elements.append(WheelRailElement(mbs, ws["body"], ws["node"], model, contact, height=r0,
                                              rails_at=rails_at, name=f"wheelset{k + 1}", frames=frames,
                                              nominal_spin=0.0 if spin else speed / r0))
-    suspension = _suspension(p, carbody, bogies, wheelsets, wheelset_z)
+    per_bogie, per_wheelset = len(gear.bogies), len(gear.wheelsets)
+    suspension = []
+    for car, car_body in enumerate(carbodies):
+        suspension += _suspension(p, car_body, bogies[car * per_bogie:(car + 1) * per_bogie],
+                                  wheelsets[car * per_wheelset:(car + 1) * per_wheelset], car_z,
+                                  car * per_bogie, car * per_wheelset)
+    suspension += _inter_car(p, carbodies)
     vehicle = VehicleModel(system, mbs, p, carbody, bogies, wheelsets, elements, suspension=suspension,
-                           track=on_track if not builtin_contact else None)
+                           track=on_track if not builtin_contact else None, carbodies=carbodies,
+                           bodies=list(zip(names, [*carbodies, *bogies, *wheelsets])))
     hold = (0, speed, speed_hold) if speed_hold and in_kernel else None
     if speed_hold and hold is None:
         _python_speed_holder(mbs, carbody, speed, speed_hold)
     if in_kernel:
-        nodes = [body["node"] for body in [carbody, *bogies, *wheelsets]]
+        nodes = [body["node"] for body in [*carbodies, *bogies, *wheelsets]]
         track_slots = list(range(len(nodes), len(nodes) + len(track_nodes))) if track_nodes else None
         flexible = None
         if p.flexible is not None:
@@ -533,7 +561,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             mbs, nodes + track_nodes, [w["slot"] for w in wheelsets],
             (model, contact, r0, rails_at, 0.0 if spin else speed / r0) if compiled_contact else None,
             rows, air_rows, tables, track_slots, hold, native_dispatch, circuit, flexible,
-            weights=[-body["mass"] * GRAVITY for body in [carbody, *bogies, *wheelsets]])
+            weights=[-body["mass"] * GRAVITY for body in [*carbodies, *bogies, *wheelsets]])
         if compiled_contact:
             elements.append(vehicle.compiled)
     else:
@@ -541,10 +569,46 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             raise ValueError("the pneumatic circuit and the flexible carbody run in the compiled kernel only (RK44)")
         for element in suspension:
             _connector(mbs, element, vehicle)
-    vehicle.comfort_points = comfort_points(p, comfort_offset)
+    points = comfort_points(p, comfort_offset)
+    if p.unit is None:
+        vehicle.comfort_points, vehicle.comfort_bodies = points, [carbody] * len(points)
+    else:  # per car: car1_front, car1_centre, ..., car2_rear
+        vehicle.comfort_points = [(f"car{c + 1}_{name}", local) for c in range(p.cars) for name, local in points]
+        vehicle.comfort_bodies = [body for body in carbodies for _ in points]
     if p.flexible is not None:  # the floor points move with the modes too (their accelerations, simulation.py)
         vehicle.comfort_shapes = p.flexible.shapes([local for _, local in vehicle.comfort_points])
     return vehicle
+
+
+def body_names(p: VehicleParameters) -> list:
+    """The rigid bodies' names in slot order, as the channels name them: ``carbody``, ``bogie1..n``,
+    ``wheelset1..m``; in a unit ``car1_carbody .. carN_carbody``, then the bogies and wheelsets numbered
+    front to back over the unit (so that wheelset{k}, air_spring{k}, primary{k}_left keep their patterns)."""
+    gear = p.running_gear
+    carbodies = ["carbody"] if p.unit is None else [f"car{c + 1}_carbody" for c in range(p.cars)]
+    return (carbodies + [f"bogie{i + 1}" for i in range(p.cars * len(gear.bogies))]
+            + [f"wheelset{k + 1}" for k in range(p.cars * len(gear.wheelsets))])
+
+
+def _inter_car(p: VehicleParameters, carbodies: list) -> list:
+    """The couplers (``couplerK``, between cars K and K + 1) and gangway dampers (``gangway_damperK``) of a
+    unit: at the carbodies' centre-of-gravity height midway between their centres, so that at the design
+    positions both markers coincide and the couplers start unloaded. A coupler is elements.BUMP_STOP's
+    table along the joint's x axis (Coupler.table: zero within the slack), with its damping as the LINEAR
+    part; the gangway dampers LINEAR damping, lateral and yaw."""
+    if p.unit is None:
+        return []
+    half = p.unit.spacing / 2
+    coupler, gangway = p.unit.coupler, p.unit.gangway_damper
+    elements = []
+    for k, (ahead, behind) in enumerate(zip(carbodies, carbodies[1:])):
+        ends = (-half, 0.0, 0.0), (half, 0.0, 0.0)
+        elements.append(Element(f"coupler{k + 1}", el.BUMP_STOP, ahead, behind, *ends, axis=0, table=coupler.table(),
+                                damping=np.diag([coupler.damping, 0, 0, 0, 0, 0]) if coupler.damping else None))
+        if gangway is not None:
+            elements.append(Element(f"gangway_damper{k + 1}", el.LINEAR, ahead, behind, *ends,
+                                    damping=np.diag([0, gangway.lateral, 0, 0, 0, gangway.yaw])))
+    return elements
 
 
 def comfort_points(p: VehicleParameters, comfort_offset: float) -> list:

@@ -73,6 +73,53 @@ class BumpStop:
         return np.column_stack([np.asarray(self.displacement, dtype=float), np.asarray(self.force, dtype=float)])
 
 
+COUPLER_REACH = 0.5  # m: a coupler's table is continued to this travel (the kernel's stop check is for bump stops)
+
+
+@dataclass(frozen=True)
+class Coupler:
+    """The coupler between two consecutive carbodies, along x: free within +-``slack`` (m), then the force
+    (N) of ``force`` against the travel beyond the slack ``displacement`` (m), alike in buff and draw, and
+    a linear ``damping`` (N s/m)."""
+
+    slack: float
+    displacement: tuple
+    force: tuple
+    damping: float = 0.0
+
+    def table(self) -> np.ndarray:
+        """(|d|, force) points of elements.BUMP_STOP's law: zero up to the slack, the table beyond it, its
+        last slope continued to COUPLER_REACH (so that the law is the same and the stop check never fires)."""
+        xs = [0.0] + [self.slack + x for x in self.displacement]
+        fs = [0.0] + list(self.force)
+        if self.slack == 0.0:
+            xs, fs = xs[1:], fs[1:]
+        slope = (fs[-1] - fs[-2]) / (xs[-1] - xs[-2])
+        if xs[-1] < COUPLER_REACH:
+            xs.append(COUPLER_REACH)
+            fs.append(fs[-1] + slope * (COUPLER_REACH - xs[-2]))
+        return np.column_stack([np.asarray(xs, dtype=float), np.asarray(fs, dtype=float)])
+
+
+@dataclass(frozen=True)
+class GangwayDamper:
+    """Inter-car dampers between two consecutive carbodies: ``lateral`` (N s/m) and ``yaw`` (N m s/rad)."""
+
+    lateral: float
+    yaw: float
+
+
+@dataclass(frozen=True)
+class UnitParameters:
+    """A unit of ``cars`` identical cars in a row, car 1 in front, their carbody centres ``spacing`` (m)
+    apart, with a coupler (and gangway dampers, or None) between each two."""
+
+    cars: int
+    spacing: float
+    coupler: Coupler
+    gangway_damper: GangwayDamper | None = None
+
+
 def beam_shares(supports, load_at: float = 0.0) -> tuple:
     """The fractions of a load at x = ``load_at`` that a rigid beam puts on equal springs at x = ``supports``.
 
@@ -145,6 +192,32 @@ class VehicleParameters:
     traction_link: float = 0.0
     bump_stop: BumpStop | None = None
     layout: CarLayout | None = None  # None: CarLayout.two_bogies(semi_bogie_distance, semi_wheelbase)
+    unit: UnitParameters | None = None  # several identical cars coupled in a row; None: one car
+
+    @property
+    def cars(self) -> int:
+        """The number of cars (1 without a unit)."""
+        return self.unit.cars if self.unit is not None else 1
+
+    @property
+    def car_offsets(self) -> tuple:
+        """x of each car's carbody centre from car 1's, front to back (m)."""
+        spacing = self.unit.spacing if self.unit is not None else 0.0
+        return tuple(-car * spacing for car in range(self.cars))
+
+    @property
+    def unit_wheelset_positions(self) -> tuple:
+        """x of every wheelset of the unit from car 1's centre, front to back (m)."""
+        return tuple(x + offset for offset in self.car_offsets for x in self.running_gear.wheelset_positions)
+
+    @property
+    def unit_weight(self) -> float:
+        """The weight of all the cars (N)."""
+        return self.cars * self.weight
+
+    def unit_wheel_loads(self) -> tuple:
+        """Q0 per wheel of each wheelset of the unit (N), front to back."""
+        return self.static_wheel_loads() * self.cars
 
     @property
     def running_gear(self) -> CarLayout:
