@@ -7,6 +7,8 @@ times (default 3), alternating; the medians and the median of the per-run ratios
 * full: examples/irico_dmu_tangent_fra5.yaml as `railsim run` does it (every force element in the
   compiled vehicle kernel through the compiled dispatch, records, output), for ``duration``
   simulated seconds (default 60);
+* unit: examples/irico_dmu_two_car_tangent_fra5.yaml, two such cars coupled, as `railsim run` does it
+  (its real-time factor, and per car: car-seconds simulated per second);
 * skeleton: the same bodies, suspension topology and track masses (the default lumped track) as
   Exudyn's built-in elements: RigidBodySpringDamper connectors, linear secondary springs and
   dampers, and built-in linear springs from each wheel to its rail mass for the contact; the same
@@ -36,9 +38,10 @@ def child(kind: str, duration: float) -> None:
     from railsim.vehicle.parameters import LinearSecondary, VerticalDamper
     from railsim.wheelrail.forces import ContactParameters
 
-    spec = ROOT / "examples" / "irico_dmu_tangent_fra5.yaml"
+    example = "irico_dmu_two_car_tangent_fra5.yaml" if kind == "unit" else "irico_dmu_tangent_fra5.yaml"
+    spec = ROOT / "examples" / example
     started = time.perf_counter()
-    if kind == "full":
+    if kind in ("full", "unit"):
         import tempfile
 
         with tempfile.TemporaryDirectory() as out:
@@ -77,10 +80,10 @@ def child(kind: str, duration: float) -> None:
 def main(duration: float = 60.0, runs: int = 3) -> dict:
     import statistics
 
-    records = {"skeleton": [], "full": []}
+    records: dict = {"skeleton": [], "full": [], "unit": []}
     ratios = []
     for _ in range(runs):
-        for kind in ("skeleton", "full"):
+        for kind in ("skeleton", "full", "unit"):
             text = subprocess.run([sys.executable, __file__, "--child", kind, str(duration)], capture_output=True,
                                   text=True, check=True).stdout.strip().splitlines()[-1]
             records[kind].append(json.loads(text))
@@ -94,6 +97,9 @@ def main(duration: float = 60.0, runs: int = 3) -> dict:
         print(f"{kind:9s}: {duration:.0f} s simulated in {wall:.1f} s (median of {runs}), real-time factor "
               f"{out[kind]['real_time_factor']:.2f}, peak memory {out[kind]['peak_memory_mib']:.0f} MiB")
     out["ratio"] = statistics.median(ratios)
+    unit = out["unit"]["real_time_factor"]
+    print(f"unit of 2 cars: {unit:.2f} x real time, {2 * unit:.2f} car-seconds per second; single car "
+          f"{out['full']['real_time_factor']:.2f}")
     print(f"full / skeleton wall time: {out['ratio']:.2f} (median of per-run ratios; targets: real-time factor >= 15, "
           "ratio <= 1.3, memory < 1 GB)")
     return out
