@@ -29,6 +29,7 @@ from railsim.vehicle.parameters import (
     BumpStop,
     CarLayout,
     Coupler,
+    DescribedElement,
     GangwayDamper,
     LinearSecondary,
     UnitParameters,
@@ -146,7 +147,13 @@ def vehicle_parameters(spec: VehicleInput) -> VehicleParameters:
                   if spec.carbody.flexible is not None else None),
         anti_roll_bar=s.anti_roll_bar, traction_link=s.traction_link,
         bump_stop=BumpStop(tuple(s.bump_stop.displacement), tuple(s.bump_stop.force)) if s.bump_stop else None,
-        layout=layout, unit=_unit(spec.unit))
+        layout=layout, unit=_unit(spec.unit), elements=tuple(_element(e) for e in spec.elements))
+
+
+def _element(spec) -> DescribedElement:
+    table = np.array(spec.force_velocity.table(), dtype=float) if spec.force_velocity is not None else None
+    return DescribedElement(spec.name, tuple(spec.between), tuple(tuple(point) for point in spec.at),
+                            "xyz".index(spec.direction), spec.stiffness, spec.damping, table, spec.series_stiffness)
 
 
 def _unit(spec) -> UnitParameters | None:

@@ -858,6 +858,42 @@ class UnitInput(Strict):
         return self
 
 
+ELEMENT_AXES = ("x", "y", "z")
+
+
+class ElementInput(Strict):
+    """An extra suspension element from the description (docs/vehicle.md, "Elements from the
+    description"): between two named bodies of the car (``between``: body 0, body 1), attached at
+    ``at`` (a point in each body's frame, from its centre of gravity), acting along ``direction`` of
+    body 0's frame. A ``stiffness`` (with a ``damping`` if given: a linear spring-damper), a linear
+    ``damping`` or a ``force_velocity`` table (a damper), the damper with its end bushes'
+    ``series_stiffness`` if given (a Maxwell element). It starts unloaded at the design position."""
+
+    name: str = Field(pattern=r"^[a-z][a-z0-9_]*$", max_length=60)
+    between: list[str] = Field(min_length=2, max_length=2)
+    at: list[list[Annotated[Length, Field(ge=-30, le=30)]]] = Field(min_length=2, max_length=2)
+    direction: Literal["x", "y", "z"]
+    stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)] | None = None
+    damping: Annotated[Damping, Field(gt=0, le=1e8)] | None = None
+    force_velocity: ForceVelocity | None = None
+    series_stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)] | None = None
+
+    @model_validator(mode="after")
+    def _one_law(self):
+        if any(len(point) != 3 for point in self.at):
+            raise ValueError("at: give two points [x, y, z], one in each body's frame")
+        if self.between[0] == self.between[1]:
+            raise ValueError(f"between: an element joins two different bodies, got {self.between[0]} twice")
+        if self.damping is not None and self.force_velocity is not None:
+            raise ValueError("give one of damping and force_velocity, not both")
+        if self.stiffness is None and self.damping is None and self.force_velocity is None:
+            raise ValueError("give stiffness (with damping if any), damping or force_velocity")
+        if self.stiffness is not None and (self.force_velocity is not None or self.series_stiffness is not None):
+            raise ValueError("stiffness makes a linear spring-damper: give it with damping only (no force_velocity "
+                             "or series_stiffness)")
+        return self
+
+
 def _metres(values) -> str:
     return "[" + ", ".join(f"{value:g} m" for value in values) + "]"
 
@@ -876,6 +912,40 @@ class VehicleInput(Strict):
     layout: LayoutInput | None = None
     # several identical cars coupled in a row (docs/vehicle.md, "Units of several cars"); None: one car
     unit: UnitInput | None = None
+    # extra suspension elements between named bodies (docs/vehicle.md, "Elements from the description")
+    elements: list[ElementInput] = Field(default=[], max_length=100)
+
+    @pydantic.field_validator("elements")
+    @classmethod
+    def _elements_on_the_car(cls, elements: list, info) -> list:
+        """Unique names; bodies that exist on this car (its layout); a wheelset only as body 1, at a point
+        on its axle (x = z = 0: the point does not move with the wheel's spin); one car only."""
+        if not elements:
+            return elements
+        if info.data.get("unit") is not None:
+            raise ValueError("built for one car only: a unit's cars take no extra elements (yet)")
+        layout = info.data.get("layout")
+        if layout is not None:
+            bogies, wheelsets = len(layout.bogies), sum(len(bogie.axles) for bogie in layout.bogies)
+        else:
+            bogies, wheelsets = 2, 4
+        bodies = ["carbody"] + [f"bogie{i + 1}" for i in range(bogies)] + [f"wheelset{k + 1}" for k in range(wheelsets)]
+        seen: set = set()
+        for k, element in enumerate(elements):
+            where = f"{k} ({element.name})"
+            if element.name in seen:
+                raise ValueError(f"{where}: the name {element.name} is given twice (names must be unique)")
+            seen.add(element.name)
+            for body in element.between:
+                if body not in bodies:
+                    raise ValueError(f"{where}: between: no body {body} on this car (its bodies: carbody, "
+                                     f"bogie1..{bogies}, wheelset1..{wheelsets})")
+            if element.between[0].startswith("wheelset"):
+                raise ValueError(f"{where}: between: body 0 gives the joint's axes; put the wheelset second")
+            if element.between[1].startswith("wheelset") and (element.at[1][0] != 0 or element.at[1][2] != 0):
+                raise ValueError(f"{where}: at: a wheelset's point lies on its axle (x = 0, z = 0), since the "
+                                 "wheelset spins")
+        return elements
 
     @model_validator(mode="after")
     def _flexible_covers_the_bogies(self):

@@ -536,6 +536,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
                                   wheelsets[car * per_wheelset:(car + 1) * per_wheelset], car_z,
                                   car * per_bogie, car * per_wheelset)
     suspension += _inter_car(p, carbodies)
+    suspension += _described(p, dict(zip(names, [*carbodies, *bogies, *wheelsets])), car_z)
     vehicle = VehicleModel(system, mbs, p, carbody, bogies, wheelsets, elements, suspension=suspension,
                            track=on_track if not builtin_contact else None, carbodies=carbodies,
                            bodies=list(zip(names, [*carbodies, *bogies, *wheelsets])))
@@ -588,6 +589,45 @@ def body_names(p: VehicleParameters) -> list:
     carbodies = ["carbody"] if p.unit is None else [f"car{c + 1}_carbody" for c in range(p.cars)]
     return (carbodies + [f"bogie{i + 1}" for i in range(p.cars * len(gear.bogies))]
             + [f"wheelset{k + 1}" for k in range(p.cars * len(gear.wheelsets))])
+
+
+def design_positions(p: VehicleParameters, wheelset_z: list) -> dict:
+    """Each body's centre at the design position of a single car (name -> (x, y, z), m; x from the carbody's
+    centre of gravity); ``wheelset_z``: each wheelset's height at its static approach."""
+    gear = p.running_gear
+    positions = {"carbody": (0.0, 0.0, p.carbody_cg_height)}
+    for i, xb in enumerate(gear.bogies):
+        positions[f"bogie{i + 1}"] = (xb, 0.0, p.bogie_cg_height)
+    for k, x in enumerate(gear.wheelset_positions):
+        positions[f"wheelset{k + 1}"] = (x, 0.0, wheelset_z[k])
+    return positions
+
+
+def _described(p: VehicleParameters, bodies: dict, wheelset_z: list) -> list:
+    """The description's extra elements (VehicleParameters.elements), after the standard suspension: a linear
+    spring-damper (LINEAR), or a damper by ``_damper`` (LINEAR, TABLE_DAMPER, MAXWELL), along its joint axis.
+    The joint's axes are body 0's; each starts unloaded at the design position (its offset along the axis:
+    the markers' distance there)."""
+    if not p.elements:
+        return []
+    if p.unit is not None:  # the schema refuses it too
+        raise ValueError("vehicle.elements are built for one car only")
+    positions = design_positions(p, wheelset_z)
+    elements = []
+    for d in p.elements:
+        name0, name1 = d.bodies
+        local0, local1 = (tuple(float(v) for v in point) for point in d.at)
+        length = (positions[name1][d.axis] + local1[d.axis]) - (positions[name0][d.axis] + local0[d.axis])
+        body0, body1 = bodies[name0], bodies[name1]
+        if d.stiffness is not None:
+            k6, c6, offset = np.zeros((6, 6)), np.zeros((6, 6)), [0.0] * 6
+            k6[d.axis, d.axis], c6[d.axis, d.axis], offset[d.axis] = d.stiffness, d.damping or 0.0, length
+            elements.append(Element(d.name, el.LINEAR, body0, body1, local0, local1, stiffness=k6, damping=c6,
+                                    offset=tuple(offset)))
+        else:
+            elements.append(_damper(d.name, body0, body1, local0, local1, d.axis, d.damping, d.force_velocity,
+                                    d.series, length))
+    return elements
 
 
 def _inter_car(p: VehicleParameters, carbodies: list) -> list:

@@ -73,6 +73,24 @@ class BumpStop:
         return np.column_stack([np.asarray(self.displacement, dtype=float), np.asarray(self.force, dtype=float)])
 
 
+@dataclass(frozen=True)
+class DescribedElement:
+    """An extra suspension element from the description: between the bodies named ``bodies`` (body 0, body 1:
+    assembly.body_names), at ``at`` (a point in each body's frame, from its centre of gravity, m), along joint
+    axis ``axis`` (0, 1, 2: x, y, z of body 0's frame). A linear ``stiffness`` (N/m) with its ``damping`` (N s/m);
+    or a damper: linear ``damping`` or a ``force_velocity`` table ((velocity m/s, force N) rows), in series with
+    ``series`` (N/m; None: rigid ends). It starts unloaded at the design position."""
+
+    name: str
+    bodies: tuple
+    at: tuple
+    axis: int
+    stiffness: float | None = None
+    damping: float | None = None
+    force_velocity: np.ndarray | None = None
+    series: float | None = None
+
+
 COUPLER_REACH = 0.5  # m: a coupler's table is continued to this travel (the kernel's stop check is for bump stops)
 
 
@@ -193,6 +211,7 @@ class VehicleParameters:
     bump_stop: BumpStop | None = None
     layout: CarLayout | None = None  # None: CarLayout.two_bogies(semi_bogie_distance, semi_wheelbase)
     unit: UnitParameters | None = None  # several identical cars coupled in a row; None: one car
+    elements: tuple = ()  # DescribedElement per extra element of the description (one car)
 
     @property
     def cars(self) -> int:
