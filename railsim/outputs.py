@@ -54,19 +54,11 @@ def model_channels(model) -> list[str]:
     extraction writes by)."""
     from railsim import channels as catalogue
 
-    bodies = ([name for name, _ in model.bodies] if getattr(model, "bodies", None)
-              else ["carbody"] + [f"bogie{i + 1}" for i in range(len(model.bogies))]
-              + [f"wheelset{k + 1}" for k in range(len(model.wheelsets))])
-    elements, air_elements = [], 0
-    for element in getattr(model, "suspension", []):
-        if getattr(element, "air", None) is not None:  # an air spring: its channels are air_spring<k>_*
-            air_elements += 1
-        else:
-            elements.append((element.name, element.axes))
-    springs = max(len(getattr(model, "air_springs", [])), air_elements)
-    circuit = getattr(getattr(model, "parameters", None), "circuit", None) is not None
-    return catalogue.names_for([point for point, _ in getattr(model, "comfort_points", [])], bodies, springs, circuit,
-                               elements, len(model.wheelsets))
+    bodies = [name for name, _ in model.bodies]  # assembly.body_names
+    elements = [(e.name, e.axes) for e in model.suspension if e.air is None]
+    springs = len(model.suspension) - len(elements)  # air springs: their channels are air_spring<k>_*
+    return catalogue.names_for([point for point, _ in model.comfort_points], bodies, springs,
+                               model.parameters.circuit is not None, elements, len(model.wheelsets))
 
 
 def closest_channels(pattern: str, names, count: int = 3) -> list[str]:

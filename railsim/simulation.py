@@ -320,10 +320,7 @@ def _track_summary(model, scenario) -> dict:
 
 def body_list(model) -> list:
     """(name, body) of every body, carbodies first, as the channels name them (assembly.body_names)."""
-    if model.bodies:
-        return list(model.bodies)
-    return ([("carbody", model.carbody)] + [(f"bogie{i + 1}", b) for i, b in enumerate(model.bogies)]
-            + [(f"wheelset{k + 1}", w) for k, w in enumerate(model.wheelsets)])
+    return list(model.bodies)
 
 
 def _body_states(model, sensors, n) -> dict:

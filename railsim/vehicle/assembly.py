@@ -506,8 +506,9 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
                 wheelsets.append(ws)
                 if not spin:
                     _gyroscopic_torque(mbs, ws, p.wheelset.inertia[1], speed / r0)
-    names = body_names(p)
-    for slot, body in enumerate([*carbodies, *bogies, *wheelsets]):
+    rigid = [*carbodies, *bogies, *wheelsets]  # the rigid bodies in slot order
+    named = list(zip(body_names(p), rigid))
+    for slot, body in enumerate(rigid):
         body["slot"] = slot
     track_nodes = []
     for k, ws in enumerate(wheelsets):
@@ -536,15 +537,15 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
                                   wheelsets[car * per_wheelset:(car + 1) * per_wheelset], car_z,
                                   car * per_bogie, car * per_wheelset)
     suspension += _inter_car(p, carbodies)
-    suspension += _described(p, dict(zip(names, [*carbodies, *bogies, *wheelsets])), car_z)
+    suspension += _described(p, dict(named), car_z)
     vehicle = VehicleModel(system, mbs, p, carbody, bogies, wheelsets, elements, suspension=suspension,
                            track=on_track if not builtin_contact else None, carbodies=carbodies,
-                           bodies=list(zip(names, [*carbodies, *bogies, *wheelsets])))
+                           bodies=named)
     hold = (0, speed, speed_hold) if speed_hold and in_kernel else None
     if speed_hold and hold is None:
         _python_speed_holder(mbs, carbody, speed, speed_hold)
     if in_kernel:
-        nodes = [body["node"] for body in [*carbodies, *bogies, *wheelsets]]
+        nodes = [body["node"] for body in rigid]
         track_slots = list(range(len(nodes), len(nodes) + len(track_nodes))) if track_nodes else None
         flexible = None
         if p.flexible is not None:
@@ -562,7 +563,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             mbs, nodes + track_nodes, [w["slot"] for w in wheelsets],
             (model, contact, r0, rails_at, 0.0 if spin else speed / r0) if compiled_contact else None,
             rows, air_rows, tables, track_slots, hold, native_dispatch, circuit, flexible,
-            weights=[-body["mass"] * GRAVITY for body in [*carbodies, *bogies, *wheelsets]])
+            weights=[-body["mass"] * GRAVITY for body in rigid])
         if compiled_contact:
             elements.append(vehicle.compiled)
     else:
