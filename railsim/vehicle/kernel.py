@@ -88,13 +88,18 @@ def _contact_model(d):
             s[11], s[12], s[13], s[14], vector(d, c + 13))
 
 
-CONTACT_WORK = 62 + 2 * len(wr.DETAILS)  # WORK entries of _contact (its scratch vectors)
+# the WORK scratch vector, so that a stage allocates nothing: _contact's part (motion 9, rail heads and
+# rates 8, irregularities ahead and behind 8, force, torque 6, rail forces 4, rotation 9, contacts 18, and
+# the per-wheel details), then _elements': per body (position, velocity, angular velocity 3 each,
+# rotation 9), its fixed part (joint frames a0, a1 9 each, arms 3 each, work 12, u, rate, force, local 6
+# each), per flexible point (deformation 12, force and moment 3 each), the modes, the circuit's springs
+CONTACT_WORK = 62 + 2 * len(wr.DETAILS)
+PER_BODY_WORK, ELEMENT_WORK, PER_POINT_WORK = 18, 60, 18
 
 
 def work_size(bodies: int, points: int, modes: int, springs: int) -> int:
-    """Length of the WORK scratch vector: _contact's, then _elements' (per body, per flexible point, the
-    modes, the circuit's springs), so that a stage allocates nothing."""
-    return CONTACT_WORK + 18 * bodies + 60 + 18 * points + modes + springs
+    """Length of the WORK scratch vector (its layout above)."""
+    return CONTACT_WORK + PER_BODY_WORK * bodies + ELEMENT_WORK + PER_POINT_WORK * points + modes + springs
 
 
 @njit(cache=True)
@@ -114,8 +119,6 @@ def _contact(s, d, q, v, out, latest):
     step, ideal, ramp = s[RAIL_STEP], s[IDEAL_UNTIL], s[RAMP]
     for k in range(wheelsets.shape[0]):
         j = slots[wheelsets[k]]
-        wr.wheelset_motion(references[wheelsets[k]], q, v, j, s[HEIGHT], s[NOMINAL_SPIN], position, rotation,
-                           velocity, omega)
         heads[:] = 0.0
         head_rates[:] = 0.0
         if table.shape[0] >= 4:  # the irregularities at the wheelset, their rates by central differences
@@ -126,16 +129,9 @@ def _contact(s, d, q, v, out, latest):
             for m in range(4):
                 head_rates[m] = (ahead[m] - behind[m]) * v[j] / (2 * RATE_STEP)
         track = slots[track_slots[k]] if track_slots[k] >= 0 else -1
-        if track >= 0:  # the rail heads ride on the track masses
-            for m in range(4):
-                heads[m] += q[track + m]
-                head_rates[m] += v[track + m]
-        force[:] = 0.0
-        torque[:] = 0.0
-        rail_forces[:] = 0.0
-        details[:, :] = 0.0
-        wr.one_wheelset(model, s[SHEAR], s[FRICTION], law, s[HUNT_CROSSLEY], s[MINIMUM_SPEED], position, rotation,
-                        velocity, omega, heads, head_rates, force, torque, rail_forces, details, contacts)
+        wr.wheelset_contact(model, s[SHEAR], s[FRICTION], law, s[HUNT_CROSSLEY], s[MINIMUM_SPEED], s[HEIGHT],
+                            s[NOMINAL_SPIN], references[wheelsets[k]], q, v, j, track, heads, head_rates, position,
+                            rotation, velocity, omega, force, torque, rail_forces, details, contacts)
         el.add_wrench(out, j, rotation, force, torque)
         if track >= 0:
             for m in range(4):
@@ -164,19 +160,19 @@ def _elements(t, s, d, q, v, out, latest, keep):
     velocities = scratch[3 * bodies:6 * bodies].reshape((bodies, 3))
     omegas = scratch[6 * bodies:9 * bodies].reshape((bodies, 3))
     rotations = scratch[9 * bodies:18 * bodies].reshape((bodies, 3, 3))
-    o = 18 * bodies
+    o = PER_BODY_WORK * bodies
     a0, a1 = scratch[o:o + 9].reshape((3, 3)), scratch[o + 9:o + 18].reshape((3, 3))
     arm0, arm1, work = scratch[o + 18:o + 21], scratch[o + 21:o + 24], scratch[o + 24:o + 36].reshape((4, 3))
     u, rate = scratch[o + 36:o + 42], scratch[o + 42:o + 48]
     force, local = scratch[o + 48:o + 54], scratch[o + 54:o + 60]
-    o += 60
+    o += ELEMENT_WORK
     # a flexible carbody (vehicle/flexible.py): each attachment point's elastic displacement, velocity,
     # rotation and angular velocity (carbody axes), once per stage; the forces on it, gathered per point
     deformed = scratch[o:o + 12 * points].reshape((points, 4, 3))
     point_forces = scratch[o + 12 * points:o + 15 * points].reshape((points, 3))
     point_moments = scratch[o + 15 * points:o + 18 * points].reshape((points, 3))
-    modal = scratch[o + 18 * points:o + 18 * points + modes]
-    compressions = scratch[o + 18 * points + modes:]
+    modal = scratch[o + PER_POINT_WORK * points:o + PER_POINT_WORK * points + modes]
+    compressions = scratch[o + PER_POINT_WORK * points + modes:]
     positions[:, :] = 0.0
     velocities[:, :] = 0.0
     omegas[:, :] = 0.0

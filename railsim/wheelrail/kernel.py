@@ -314,6 +314,28 @@ def wheelset_motion(reference, q, v, j, height, nominal_spin, position, rotation
     position[2] -= height
 
 
+@njit(cache=True, inline="always")
+def wheelset_contact(model, shear, friction, law, hunt_crossley, minimum_speed, height, nominal_spin, reference, q, v,
+                     j, track, heads, head_rates, position, rotation, velocity, omega, force, torque, rail_forces,
+                     details, contacts):
+    """One wheelset of a vehicle on its track: its motion from the state at j (wheelset_motion), its rail
+    heads ``heads``/``head_rates`` (the irregularities there, in) moved by its track-mass coordinates at
+    ``track`` (-1: rigid track), and its contact (one_wheelset) into ``force``, ``torque``,
+    ``rail_forces`` and ``details``, which it zeroes first; ``contacts``: (2, 9) scratch. The vehicle
+    kernel (vehicle/kernel.py) and vehicle_forces both take this path."""
+    wheelset_motion(reference, q, v, j, height, nominal_spin, position, rotation, velocity, omega)
+    if track >= 0:  # the rail heads ride on the track masses
+        for m in range(4):
+            heads[m] += q[track + m]
+            head_rates[m] += v[track + m]
+    force[:] = 0.0
+    torque[:] = 0.0
+    rail_forces[:] = 0.0
+    details[:, :] = 0.0
+    one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, position, rotation, velocity, omega,
+                 heads, head_rates, force, torque, rail_forces, details, contacts)
+
+
 @njit(cache=True)
 def vehicle_forces(model, shear, friction, law, hunt_crossley, minimum_speed, height, nominal_spin, reference, q, v,
                    indices, rails, rail_rates, track_indices):
@@ -339,16 +361,11 @@ def vehicle_forces(model, shear, friction, law, hunt_crossley, minimum_speed, he
     rotation = np.empty((3, 3))
     heads = np.zeros(4)
     head_rates = np.zeros(4)
+    contacts = np.empty((2, 9))
     for k in range(n):
-        j = indices[k]
-        wheelset_motion(reference[k], q, v, j, height, nominal_spin, position, rotation, velocity, omega)
         for m in range(4):
             heads[m], head_rates[m] = rails[k, m], rail_rates[k, m]
-        t = track_indices[k]
-        if t >= 0:  # the rail heads ride on the track masses
-            for m in range(4):
-                heads[m] += q[t + m]
-                head_rates[m] += v[t + m]
-        one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, position, rotation, velocity, omega,
-                     heads, head_rates, forces[k], torques[k], rail_forces[k], details[k])
+        wheelset_contact(model, shear, friction, law, hunt_crossley, minimum_speed, height, nominal_spin, reference[k],
+                         q, v, indices[k], track_indices[k], heads, head_rates, position, rotation, velocity, omega,
+                         forces[k], torques[k], rail_forces[k], details[k], contacts)
     return forces, torques, rail_forces, details
