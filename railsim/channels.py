@@ -80,6 +80,11 @@ CHANNELS: tuple[Channel, ...] = (
             "the pneumatic circuit's states"),
     Channel("{element}_force_{axis}_n", "N", "a suspension element's force", _JOINT),
     Channel("{element}_displacement_{axis}_m", "m", "a suspension element's deflection", _JOINT),
+    Channel("{element}_moment_{axis}_nm", "N*m",
+            "a rotational element's moment (vehicle.elements about roll, pitch or yaw only)", _JOINT),
+    Channel("{element}_rotation_{axis}_rad", "rad",
+            "a rotational spring's rotation, Tait-Bryan xyz angles (vehicle.elements with a stiffness about roll, "
+            "pitch or yaw only)", _JOINT),
     Channel("wheelset{wheelset}_{side}_Y_n", "N", "lateral wheel-rail force Y, track frame", _WHEELS, "Y"),
     Channel("wheelset{wheelset}_{side}_Q_n", "N", "vertical wheel-rail force Q, track frame", _WHEELS, "Q"),
     Channel("wheelset{wheelset}_{side}_normal_force_n", "N", "normal force, all contacts of the wheel", _WHEELS,
@@ -100,6 +105,8 @@ CHANNELS: tuple[Channel, ...] = (
 )
 
 BY_PATTERN = {channel.pattern: channel for channel in CHANNELS}
+# the joint channels only the elements that list them record (assembly.Element.rotation_channels)
+ROTATION_PATTERNS = ("{element}_moment_{axis}_nm", "{element}_rotation_{axis}_rad")
 WHEEL_CHANNELS = tuple(channel for channel in CHANNELS if channel.detail is not None)
 
 
@@ -120,7 +127,8 @@ def put(channels: dict, units: dict, pattern: str, values, **fields) -> str:
 def names_for(points, bodies, springs: int, circuit: bool, elements, wheelsets: int) -> list[str]:
     """Every channel name of a model: its floor ``points``, ``bodies`` (names), number of air ``springs``
     (with a pneumatic ``circuit`` or not), suspension ``elements`` ((name,
-    axes) with axes as assembly.Element.axes) and number of ``wheelsets``. Channels that only some runs
+    axes) with axes as assembly.Element.axes, or (name, axes, the ROTATION_PATTERNS it records)) and number
+    of ``wheelsets``. Channels that only some runs
     carry (the air-mass state, the traction force) are listed whenever the model has the element, so a
     pattern asking for them is not refused."""
     values = {
@@ -135,7 +143,8 @@ def names_for(points, bodies, springs: int, circuit: bool, elements, wheelsets: 
         if not optional.get(entry.pattern, True):
             continue
         if "element" in entry.fields:
-            names += [entry.name(element=name, axis="xyz"[b]) for name, axes in elements for b, _ in axes]
+            names += [entry.name(element=name, axis="xyz"[b]) for name, axes, *extra in elements for b, _ in axes
+                      if entry.pattern not in ROTATION_PATTERNS or entry.pattern in (extra[0] if extra else ())]
             continue
         combinations: list[dict] = [{}]
         for field in entry.fields:

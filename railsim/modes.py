@@ -52,6 +52,8 @@ class LinearSystem:
     bogie_groups: list | None = None
     # the carbodies' names, front to back; None: the one car's "carbody" (a unit: car1_carbody, car2_carbody, ...)
     carbodies: list | None = None
+    # in a unit, the car(s) of each bogie of bogie_groups: "car1", or "car1/car2" for a Jacobs bogie
+    bogie_cars: list | None = None
 
     @functools.cached_property
     def eigen(self):
@@ -277,11 +279,10 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
         else:
             motion = {0: "longitudinal", 2: "bounce", 4: "pitch", 5: "yaw"}[dof]
         return f"{label} {motion}" + _sharing(mode, system, group, dof, carbodies, sums, lambda c: c.split("_")[0])
-    if len(carbodies) > 1:  # a unit: the dominant bogie's car, named among that car's own bogies
-        per_car = len(bogie_groups) // len(carbodies)
-        car = [bogie for bogie, _ in bogie_groups].index(group) // per_car
-        own = bogie_groups[car * per_car:(car + 1) * per_car]
-        return f"car{car + 1} " + _bogie_name(mode, system, table, groups, sums, group, dof, own)
+    if len(carbodies) > 1 and system.bogie_cars:  # a unit: the dominant bogie's car, among that car's own bogies
+        car = system.bogie_cars[[bogie for bogie, _ in bogie_groups].index(group)]
+        own = [g for g, c in zip(bogie_groups, system.bogie_cars) if c == car]
+        return f"{car} " + _bogie_name(mode, system, table, groups, sums, group, dof, own)
     return _bogie_name(mode, system, table, groups, sums, group, dof, bogie_groups)
 
 
@@ -362,10 +363,10 @@ def bogie_groups(model) -> list:
     over the unit), front to back (for vehicle_name)."""
     groups: list = []
     number = 0
-    for _ in range(model.parameters.cars):
-        for axles in model.parameters.running_gear.axles:
-            groups.append((f"bogie{len(groups) + 1}", tuple(f"wheelset{number + k + 1}" for k in range(len(axles)))))
-            number += len(axles)
+    for bogie in model.parameters.unit_bogies():
+        count = len(bogie.axles)
+        groups.append((f"bogie{len(groups) + 1}", tuple(f"wheelset{number + k + 1}" for k in range(count))))
+        number += count
     return groups
 
 
@@ -392,6 +393,7 @@ def vehicle_modes(spec, speed: float, how: Linearisation = Linearisation(), max_
     system.bogie_groups = bogie_groups(model)
     if model.parameters.unit is not None:
         system.carbodies = [name for name, _ in model.bodies[:model.parameters.cars]]
+        system.bogie_cars = ["/".join(f"car{c + 1}" for c in b.cars) for b in model.parameters.unit_bogies()]
     return eigenmodes(system, max_frequency, vehicle_name), system, conicity
 
 

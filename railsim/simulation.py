@@ -48,8 +48,20 @@ from railsim.wheelrail.kernel import rotation_matrices as _rotation_matrices
 
 _OVT = exu.OutputVariableType
 Y_OVER_Q_DERAILMENT = 1.2  # sustained over 2 m: flange climbing
-# a suspension element's channels: (the sensor's kind, the catalogue pattern)
-ELEMENT_PATTERNS = (("force", "{element}_force_{axis}_n"), ("displacement", "{element}_displacement_{axis}_m"))
+# a suspension element's channels: (the sensor's kind, the catalogue pattern); the moment and rotation only for
+# the elements that list them (assembly.Element.rotation_channels)
+ELEMENT_PATTERNS = (("force", "{element}_force_{axis}_n"), ("displacement", "{element}_displacement_{axis}_m"),
+                    ("moment", "{element}_moment_{axis}_nm"), ("rotation", "{element}_rotation_{axis}_rad"))
+# per kind: the readable path's sensor variable, the compiled kernel's output columns (vehicle/elements.py OUTPUTS)
+ELEMENT_OUTPUTS = {"force": (_OVT.ForceLocal, slice(0, 3)), "displacement": (_OVT.DisplacementLocal, slice(6, 9)),
+                   "moment": (_OVT.TorqueLocal, slice(3, 6)), "rotation": (_OVT.Rotation, slice(9, 12))}
+
+
+def element_patterns(element) -> list:
+    """(kind, pattern) of the joint channels a suspension element records: force and displacement, and the
+    rotation channels it lists."""
+    return [(kind, pattern) for kind, pattern in ELEMENT_PATTERNS
+            if pattern not in catalogue.ROTATION_PATTERNS or pattern in element.rotation_channels]
 # an air spring's channels air_spring{spring}_<key>, in the catalogue's order
 SPRING_KEYS = tuple(c.pattern.removeprefix("air_spring{spring}_") for c in catalogue.CHANNELS
                     if c.pattern.startswith("air_spring{spring}_"))
@@ -84,11 +96,16 @@ def step_choice(scenario: ScenarioInput, params: VehicleParameters, model_contac
                                    model_contact.cone_kalker)
     else:
         hertz_k, a1, b1, kalker = centre["hertz_k"], centre["a1"], centre["b1"], centre["kalker"]
-    q0 = params.static_wheel_load()  # the heaviest wheel's: its contact modes are the fastest (the lowest limit)
-    modes = stepping.fastest_modes(scenario.speed, params.wheelset.mass, params.wheelset.inertia[1],
-                                   params.wheel_radius, q0, (q0 / hertz_k) ** (2 / 3), (a1, b1), kalker[:2],
-                                   model_contact.shear_modulus, contact.hunt_crossley, track)
-    limit, mode = stepping.step_limit(modes)
+    # each kind of wheelset at its heaviest wheel's load: the lightest wheelset under the heaviest load has the
+    # fastest contact modes (the lowest limit)
+    loads: dict = {}
+    for bogie, q0 in zip([b for b in params.unit_bogies() for _ in b.axles], params.static_wheel_loads()):
+        key = (bogie.kind.wheelset.mass, bogie.kind.wheelset.inertia[1])
+        loads[key] = max(loads.get(key, 0.0), q0)
+    limit, mode = min(stepping.step_limit(stepping.fastest_modes(
+        scenario.speed, mass, pitch_inertia, params.wheel_radius, q0, (q0 / hertz_k) ** (2 / 3), (a1, b1),
+        kalker[:2], model_contact.shear_modulus, contact.hunt_crossley, track))
+        for (mass, pitch_inertia), q0 in loads.items())
     requested = scenario.solver.step
     period = 1.0 / scenario.output.sample_rate
     explicit = scenario.solver.integrator == "RK44"
@@ -179,9 +196,10 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
                                                                            outputVariableType=variable, **store))
         spring_sensors = [spring.add_sensors(mbs, ii, **store) for spring in model.air_springs]
         for name, item in model.items.items():
-            for kind, variable in (("force", _OVT.ForceLocal), ("displacement", _OVT.DisplacementLocal)):
+            element = next(e for e in model.suspension if e.name == name)
+            for kind, family_pattern in element_patterns(element):
                 # only for channels the output asks for (each sensor costs in every sample)
-                family = catalogue.channel(dict(ELEMENT_PATTERNS)[kind])
+                variable, family = ELEMENT_OUTPUTS[kind][0], catalogue.channel(family_pattern)
                 wanted = [family.name(element=name, axis=axis) for axis in "xyz"]
                 if any(fnmatch.fnmatchcase(key, pattern) for key in wanted for pattern in scenario.output.channels):
                     sensors[f"{name}:{kind}"] = mbs.AddSensor(ii.SensorObject(objectNumber=item,
@@ -356,12 +374,12 @@ def _element_channels(model, sensors, n) -> tuple:
     if kernel is None:
         springs = [spring.channels(mbs, sens) for spring, sens in zip(model.air_springs, sensors["springs"])]
         for name in model.items:
-            for kind, pattern in ELEMENT_PATTERNS:
+            element = next(e for e in model.suspension if e.name == name)
+            for kind, pattern in element_patterns(element):
                 if f"{name}:{kind}" not in sensors:
                     continue
                 data = mbs.GetSensorStoredData(sensors[f"{name}:{kind}"])[:n, 1:4]
-                axes = next(e.axes for e in model.suspension if e.name == name)
-                for j, (b, sign) in enumerate(axes):
+                for j, (b, sign) in enumerate(element.axes):
                     put(channels, units, pattern, sign * data[:, j], element=name, axis="xyz"[b])
         return channels, units, springs
     outputs = kernel.outputs_of(kernel.recorded_outputs()[:n])
@@ -382,8 +400,8 @@ def _element_channels(model, sensors, n) -> tuple:
             springs.append(data)
             continue
         # joint component j is sign x bogie component b: channels in the bogie's axes (x forward, y left, z up)
-        for (_, pattern), columns in zip(ELEMENT_PATTERNS, (slice(0, 3), slice(6, 9))):
-            data = joints[:, e, columns]
+        for kind, pattern in element_patterns(element):
+            data = joints[:, e, ELEMENT_OUTPUTS[kind][1]]
             for j, (b, sign) in enumerate(element.axes):
                 put(channels, units, pattern, sign * data[:, j], element=element.name, axis="xyz"[b])
     return channels, units, springs

@@ -7,8 +7,10 @@ import exudyn as exu
 import numpy as np
 import pytest
 
+from railsim import simulation
 from railsim.cli import main
 from railsim.config import build, load_variants
+from railsim.config.schema import standard_element_names
 from railsim.modes import vehicle_modes
 from railsim.outputs import model_channels
 from railsim.vehicle import elements as el
@@ -170,6 +172,62 @@ BAD = [
     ("""
     - {name: extra, between: [wheelset1, bogie1], at: [[0, 0, 0], [0, 0, 0]], direction: y, damping: 20 kN*s/m}
 """, "vehicle.elements", "put the wheelset second"),
+    # tables (a nonlinear spring, a bump stop)
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: z,
+       force_displacement: {displacement: [0 mm, 10 mm, 20 mm], force: [0 N, 5 kN, 4 kN]}}
+""", "vehicle.elements.0.force_displacement", "monotonic"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: z,
+       force_displacement: {displacement: [-10 mm, 0 mm, 10 mm], force: [-3 kN, 0 N, 5 kN]}}
+""", "vehicle.elements.0.force_displacement", "asymmetric table"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: z,
+       force_displacement: {displacement: [0 mm, 10 mm], force: [1 kN, 5 kN]}}
+""", "vehicle.elements.0.force_displacement", "starts at displacement 0 with force 0"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: y,
+       bump_stop: {clearance: 20 mm,
+                   force_displacement: {displacement: [-10 mm, 0 mm, 10 mm], force: [-5 kN, 0 N, 5 kN]}}}
+""", "vehicle.elements.0.bump_stop", "one-sided"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: roll,
+       force_displacement: {displacement: [0 mm, 10 mm], force: [0 N, 5 kN]}}
+""", "vehicle.elements.0", "a table acts along x, y or z only"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: y, damping: 20 kN*s/m,
+       bump_stop: {clearance: 20 mm, force_displacement: {displacement: [0 mm, 10 mm], force: [0 N, 5 kN]}}}
+""", "vehicle.elements.0", "whole law"),
+    # rotational elements
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: roll, stiffness: 1 MN/m}
+""", "vehicle.elements.0.stiffness", "rotational stiffness"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: yaw, damping: 20 kN*s/m}
+""", "vehicle.elements.0.damping", "N*m*s/rad"),
+    ("""
+    - {name: extra, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: yaw,
+       force_velocity: {velocity: [0 m/s, 0.1 m/s], force: [0 N, 3 kN]}}
+""", "vehicle.elements.0", "about yaw: give stiffness"),
+    ("""
+    - {name: extra, between: [bogie1, wheelset1], at: [[0, 0, 0], [0, 0, 0]], direction: roll,
+       stiffness: 1 MN*m/rad}
+""", "vehicle.elements.0", "joins the carbody and the bogies"),
+    # the names of the car's standard suspension elements
+    ("""
+    - {name: air_spring1, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: y, damping: 1 kN*s/m}
+""", "vehicle.elements", "the name air_spring1 is the car's standard"),
+    ("""
+    - {name: primary1_left, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: y, damping: 1 kN*s/m}
+""", "vehicle.elements", "the name primary1_left is the car's standard"),
+    ("""
+    - {name: bogie1_link_damper_arb, between: [bogie1, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: roll,
+       stiffness: 1 MN*m/rad}
+""", "vehicle.elements", "the name bogie1_link_damper_arb is the car's standard"),
+    ("""
+    - {name: bogie2_yaw_damper_left, between: [bogie2, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: x,
+       damping: 1 kN*s/m}
+""", "vehicle.elements", "the name bogie2_yaw_damper_left is the car's standard"),
 ]
 
 
@@ -182,10 +240,221 @@ def test_a_bad_element_is_one_line_naming_the_file_and_key(elements, key, words,
     assert f"{path}:" in err and f": {key}: " in err and words in err, err
 
 
-def test_a_unit_takes_no_described_elements(write, capsys):
-    path = write("unit.yaml", EXTRA.format(base=VEHICLES / "irico_dmu_two_car.yaml", elements="""
-    - {name: extra, between: [bogie1, car1_carbody], at: [[0, 0, 0], [0, 0, 0]], direction: y, damping: 1 kN*s/m}
+def test_a_unit_s_elements_name_the_unit_s_bodies(write, capsys):
+    # a unit has car1_carbody, car2_carbody, ... (tests/test_vehicle_articulated.py builds elements on one); its
+    # elements cannot name the single car's "carbody", nor take a coupler's name
+    for between, name, words in ((["bogie1", "carbody"], "extra", "no body carbody on this unit (its bodies: "
+                                  "car1_carbody, car2_carbody, bogie1..4, wheelset1..8)"),
+                                 (["bogie1", "car1_carbody"], "coupler1", "the name coupler1 is the car's standard")):
+        path = write("unit.yaml", EXTRA.format(base=VEHICLES / "irico_dmu_two_car.yaml", elements=f"""
+    - {{name: {name}, between: [{', '.join(between)}], at: [[0, 0, 0], [0, 0, 0]], direction: y, damping: 1 kN*s/m}}
 """))
-    assert main(["validate", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and ": vehicle.elements: " in err and "one car only" in err
+        assert main(["validate", str(path)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and ": vehicle.elements: " in err and words in err, err
+
+
+# a table spring (two-sided, mirror images), a bump stop, a rotational spring and a rotational damper; the table
+# elements' points lie apart along their axes at the design position (0.25 m along z, 0.1 m along y)
+LAWS = """
+    - name: vertical_table_spring
+      between: [bogie1, carbody]
+      at: [[0 m, 0.8 m, 0.3 m], [9.5 m, 0.8 m, -0.6 m]]
+      direction: z
+      force_displacement: {displacement: [-25 mm, -10 mm, 0 mm, 10 mm, 25 mm],
+                           force: [-20 kN, -5 kN, 0 kN, 5 kN, 20 kN]}
+    - name: lateral_bump_stop
+      between: [bogie2, carbody]
+      at: [[0 m, 0 m, 0.3 m], [-9.5 m, 0.1 m, -0.6 m]]
+      direction: y
+      bump_stop: {clearance: 20 mm,
+                  force_displacement: {displacement: [0 mm, 10 mm, 20 mm], force: [0 kN, 10 kN, 50 kN]}}
+    - name: extra_roll_bar
+      between: [bogie1, carbody]
+      at: [[0 m, 0 m, 0.3 m], [9.5 m, 0 m, -0.6 m]]
+      direction: roll
+      stiffness: 2.5 MN*m/rad
+    - name: rotational_yaw_damper
+      between: [bogie2, carbody]
+      at: [[0 m, 0 m, 0.3 m], [-9.5 m, 0 m, -0.6 m]]
+      direction: yaw
+      damping: 500 kN*m*s/rad
+"""
+NAMES = ("vertical_table_spring", "lateral_bump_stop", "extra_roll_bar", "rotational_yaw_damper")
+OUTPUT_VARIABLES = ("ForceLocal", "TorqueLocal", "DisplacementLocal", "Rotation")  # elements.OUTPUTS' order
+
+
+def _joints_at(model, move, turn=0.0) -> dict:
+    """The described elements' joint outputs (force, torque, displacement, rotation: elements.OUTPUTS) with the
+    carbody moved by ``move`` (x, y, z, rotation vector) from its design position and turning at ``turn`` rad/s
+    about z, the bogies at theirs: the compiled kernel's, or the readable path's connectors'."""
+    mbs, current = model.mbs, exu.ConfigurationType.Current
+    data = mbs.systemData
+    first = mbs.GetNodeODE2Index(model.carbody["node"])
+    q, v = np.array(data.GetODE2Coordinates(current)), np.array(data.GetODE2Coordinates_t(current))
+    q[first:first + 6] += move
+    v[first + 5] += turn
+    data.SetODE2Coordinates(q, current)
+    data.SetODE2Coordinates_t(v, current)
+    rows = {e.name: k for k, e in enumerate(model.suspension)}
+    if model.compiled is not None:
+        model.compiled.evaluate_now(mbs)
+        joints = {name: model.compiled.latest_elements[rows[name]].copy() for name in NAMES}
+    else:
+        joints = {name: np.concatenate([mbs.GetObjectOutput(model.items[name], getattr(exu.OutputVariableType, kind))
+                                        for kind in OUTPUT_VARIABLES]) for name in NAMES}
+    q[first:first + 6] -= move
+    v[first + 5] -= turn
+    data.SetODE2Coordinates(q, current)
+    data.SetODE2Coordinates_t(v, current)
+    return joints
+
+
+# (carbody move, element, joint column, force or moment by hand): the springs' tables linear between their points,
+# the last slope continued, the sign of the deflection (positive in tension: the carbody moved up or left)
+BY_HAND = [
+    ((0, 0, 0.015, 0, 0, 0), "vertical_table_spring", 2, 10e3),  # 5 kN + 15 kN x 5/15
+    ((0, 0, -0.005, 0, 0, 0), "vertical_table_spring", 2, -2.5e3),  # half the first segment, mirrored
+    ((0, 0, -0.030, 0, 0, 0), "vertical_table_spring", 2, -25e3),  # beyond the table: 20 kN + 1 MN/m x 5 mm
+    ((0, 0.019, 0, 0, 0, 0), "lateral_bump_stop", 1, 0.0),  # within the 20 mm clearance
+    ((0, -0.019, 0, 0, 0, 0), "lateral_bump_stop", 1, 0.0),
+    ((0, -0.030, 0, 0, 0, 0), "lateral_bump_stop", 1, -10e3),  # 10 mm beyond the clearance
+    ((0, 0.045, 0, 0, 0, 0), "lateral_bump_stop", 1, 70e3),  # beyond the table: 50 kN + 4 MN/m x 5 mm
+    ((0, 0, 0, 0.01, 0, 0), "extra_roll_bar", 3, 25e3),  # k angle: 2.5 MN m/rad x 0.01 rad
+]
+
+
+@pytest.mark.parametrize("compiled", [True, False], ids=["compiled", "readable"])
+def test_table_springs_bump_stops_and_rotational_elements_are_their_laws(compiled, write):
+    params, model = built(vehicle(described(write, LAWS)), compiled=compiled)
+    kinds = {e.name: e.kind for e in model.suspension}
+    assert [kinds[name] for name in NAMES] == [el.BUMP_STOP, el.BUMP_STOP, el.LINEAR, el.LINEAR]
+    model.mbs.Assemble()
+    # unloaded at the design position, though the table elements' points lie apart along their axes there:
+    # BUMP_STOP measures the change of distance (body 0's point moved along the axis by the design distance)
+    design = _joints_at(model, np.zeros(6))
+    for name in NAMES:
+        assert np.max(np.abs(design[name][0:6])) < 1e-9, name  # N, N m (measured 0)
+    assert design["vertical_table_spring"][8] == pytest.approx(0.0, abs=1e-12)
+    assert design["lateral_bump_stop"][7] == pytest.approx(0.0, abs=1e-12)
+    for move, name, column, expected in BY_HAND:
+        joints = _joints_at(model, np.array(move, dtype=float))[name]
+        assert joints[column] == pytest.approx(expected, rel=1e-9, abs=1e-6), (move, name)
+        if column < 3:  # the recorded displacement along the axis is the carbody's move (body 0 at rest)
+            assert joints[6 + column] == pytest.approx(move[column], rel=1e-9, abs=1e-12), (move, name)
+        others = [c for c in range(6) if c != column]
+        assert np.max(np.abs(joints[others])) < 1e-9, (move, name)  # along (or about) its axis only
+    # the yaw damper: c times the relative yaw rate, 500 kN m s/rad x 0.01 rad/s
+    assert _joints_at(model, np.zeros(6), turn=0.01)["rotational_yaw_damper"][5] == pytest.approx(5e3, rel=1e-9)
+
+
+def _spring(x, displacement, force, clearance=0.0):
+    """A one-sided (deflection, force) table from (0, 0) beyond +-clearance, mirrored, linear between its points
+    and its last slope continued, at deflection x (by hand, for the channels)."""
+    a = np.maximum(np.abs(np.asarray(x)) - clearance, 0.0)
+    slope = (force[-1] - force[-2]) / (displacement[-1] - displacement[-2])
+    inside = np.interp(a, displacement, force)
+    return np.sign(x) * np.where(a > displacement[-1], force[-1] + slope * (a - displacement[-1]), inside)
+
+
+# lateral: a table spring and a bump stop whose table ends 4 mm off the design position (its deflection over
+# 2.5 s of FRA 5 track reaches 6.3 mm), with the rotational pair
+MOVING = """
+    - name: lateral_table_spring
+      between: [bogie1, carbody]
+      at: [[0 m, 0 m, 0.3 m], [9.5 m, 0.1 m, -0.6 m]]
+      direction: y
+      force_displacement: {displacement: [0 mm, 5 mm, 10 mm], force: [0 kN, 1 kN, 5 kN]}
+    - name: lateral_bump_stop
+      between: [bogie2, carbody]
+      at: [[0 m, 0 m, 0.3 m], [-9.5 m, -0.1 m, -0.6 m]]
+      direction: y
+      bump_stop: {clearance: 2 mm, force_displacement: {displacement: [0 mm, 1 mm, 2 mm], force: [0 kN, 1 kN, 3 kN]}}
+    - name: extra_roll_bar
+      between: [bogie1, carbody]
+      at: [[0 m, 0 m, 0.3 m], [9.5 m, 0 m, -0.6 m]]
+      direction: roll
+      stiffness: 2.5 MN*m/rad
+    - name: rotational_yaw_damper
+      between: [bogie2, carbody]
+      at: [[0 m, 0 m, 0.3 m], [-9.5 m, 0 m, -0.6 m]]
+      direction: yaw
+      damping: 500 kN*m*s/rad
+"""
+SPRING_TABLE = ([0.0, 0.005, 0.010], [0.0, 1e3, 5e3])
+STOP_TABLE = ([0.0, 0.001, 0.002], [0.0, 1e3, 3e3])
+
+
+def test_tables_and_rotations_move_the_car_alike_compiled_and_readable(fra5, write):
+    params = build.vehicle_parameters(vehicle(described(write, MOVING)))
+    fast, a, _, _, others_a = _run(fra5, True, params=params)
+    slow, b, _, _, others_b = _run(fra5, False, params=params)
+    assert np.max(np.abs(a - b)) < 1e-9  # the same motion to round-off, 1 s over FRA 5 track
+    rows = {e.name: k for k, e in enumerate(fast.suspension)}
+    joints = fast.compiled.latest_elements
+    for name, column, table, clearance in (("lateral_table_spring", 1, SPRING_TABLE, 0.0),
+                                           ("lateral_bump_stop", 1, STOP_TABLE, 0.002)):
+        d = joints[rows[name], 7]
+        readable = slow.mbs.GetObjectOutput(slow.items[name], exu.OutputVariableType.DisplacementLocal)[1]
+        assert d == pytest.approx(readable, rel=1e-6, abs=1e-12), name
+        assert others_a[name][column] == pytest.approx(_spring(d, *table, clearance), rel=1e-9, abs=1e-6), name
+        assert others_b[name][column] == pytest.approx(others_a[name][column], rel=1e-6, abs=1e-6), name
+    assert abs(joints[rows["lateral_table_spring"], 1]) > 10.0  # N: it works (measured 532 N at 1 s)
+    assert abs(joints[rows["lateral_bump_stop"], 7]) > 0.002  # m: in contact (measured 3.3 mm, 1.62 kN)
+
+
+def _scenario(write, integrator: str, duration: str):
+    vehicle_path = described(write, MOVING, "moving.yaml")
+    path = write(f"run_{integrator}.yaml", f"""
+        scenario:
+          vehicle: {{extends: {vehicle_path}#vehicle}}
+          track: {{extends: {ROOT / "tracks" / "tangent_fra5.yaml"}#track}}
+          speed: 120 km/h
+          duration: {duration}
+          solver: {{integrator: {integrator}, step: 1 ms}}
+          output: {{sample_rate: 200 Hz}}
+        """)
+    (variant,) = load_variants(path)
+    return variant.spec.scenario
+
+
+@pytest.mark.parametrize("integrator, duration", [("RK44", "2.5 s"), ("GeneralizedAlpha", "0.05 s")],
+                         ids=["compiled", "readable"])
+def test_the_channels_of_tables_and_rotational_elements(integrator, duration, write):
+    result = simulation.simulate(_scenario(write, integrator, duration), progress=False)
+    assert result.complete, result.message
+    c = result.channels
+    spring, stop = c["lateral_table_spring_displacement_y_m"], c["lateral_bump_stop_displacement_y_m"]
+    np.testing.assert_allclose(c["lateral_table_spring_force_y_n"], _spring(spring, *SPRING_TABLE), rtol=1e-9,
+                               atol=1e-6)
+    np.testing.assert_allclose(c["lateral_bump_stop_force_y_n"], _spring(stop, *STOP_TABLE, 0.002), rtol=1e-9,
+                               atol=1e-6)
+    # the roll bar's moment is k times its rotation, sample by sample (a pure couple: no force)
+    np.testing.assert_allclose(c["extra_roll_bar_moment_x_nm"], 2.5e6 * c["extra_roll_bar_rotation_x_rad"],
+                               rtol=1e-9, atol=1e-9)
+    assert np.max(np.abs(c["extra_roll_bar_force_y_n"])) < 1e-9
+    assert result.units["extra_roll_bar_moment_x_nm"] == "N*m"
+    assert result.units["extra_roll_bar_rotation_x_rad"] == "rad"
+    # rotation channels only for a rotational spring (the compiled kernel computes the angles where a stiffness
+    # needs them), moment channels only for rotational elements
+    assert "rotational_yaw_damper_moment_z_nm" in c and "rotational_yaw_damper_rotation_z_rad" not in c
+    assert "lateral_table_spring_moment_x_nm" not in c and "primary1_left_moment_x_nm" not in c
+    # what the run records is what the model lists (the output.channels check before the solve)
+    ours = ("lateral_table_spring_", "lateral_bump_stop_", "extra_roll_bar_", "rotational_yaw_damper_")
+    assert {k for k in model_channels(result.model) if k.startswith(ours)} == {k for k in c if k.startswith(ours)}
+    if integrator == "RK44":
+        # the bump stop is pressed beyond its table's last point (4 mm) and the run goes on: the table is continued
+        # to 1 m (the "bump stop beyond its table" stop is the standard lateral bump stop's); measured 6.3 mm
+        assert np.max(np.abs(stop)) > 0.004
+        assert np.max(np.abs(c["rotational_yaw_damper_moment_z_nm"])) > 100.0  # N m: it damps (measured 9.8e3)
+
+
+@pytest.mark.parametrize("name", ["irico_dmu", "irico_dmu_three_bogie", "irico_dmu_no_vertical_dampers",
+                                  "manchester_bm1"])
+def test_the_refused_names_are_the_standard_suspension_s(name):
+    # the schema's list of the standard elements' names (it refuses them for a described element) is the names
+    # assembly._suspension gives them
+    spec = vehicle(VEHICLES / f"{name}.yaml")
+    _, model = built(spec)
+    names = standard_element_names([spec.secondary] * len(model.bogies), len(model.wheelsets))
+    assert names == {e.name for e in model.suspension}

@@ -17,7 +17,7 @@ from railsim.config.validation import validate
 from railsim.exudyn_settings import solver_settings
 from railsim.modes import vehicle_modes
 from railsim.vehicle.assembly import build_vehicle, kernel_rows
-from railsim.vehicle.parameters import CarLayout, beam_shares
+from railsim.vehicle.parameters import GRAVITY, CarLayout, beam_shares
 from railsim.wheelrail.forces import ContactParameters
 from tests.conftest import ROOT
 
@@ -237,3 +237,23 @@ def test_the_drawings_follow_the_layout():
     # without a layout: the two-bogie car as before
     assert list(animation._layout(animation.Geometry())) == ["carbody", "bogie1", "wheelset1", "wheelset2", "bogie2",
                                                               "wheelset3", "wheelset4"]
+
+
+def test_a_motor_bogie_and_a_trailer_bogie_carry_their_own_parts():
+    """vehicles/irico_dmu_motor_bogie.yaml: the front bogie has its own frame, wheelsets and primary springs."""
+    params, model = built(vehicle(VEHICLES / "irico_dmu_motor_bogie.yaml"))
+    assert [b["mass"] for b in model.bogies] == [4200.0, 3000.0]
+    assert [w["mass"] for w in model.wheelsets] == [1900.0, 1900.0, 1400.0, 1400.0]
+    # the lever rule by hand: half the 44.77 t carbody on each bogie, Q0 = ((W_c / 2 + m_frame) / 2 + m_wheelset) g / 2
+    motor = GRAVITY * ((44770.0 / 2 + 4200.0) / 2 + 1900.0) / 2
+    trailer = GRAVITY * ((44770.0 / 2 + 3000.0) / 2 + 1400.0) / 2
+    assert params.static_wheel_loads() == pytest.approx([motor, motor, trailer, trailer], rel=1e-12)
+    assert params.weight == pytest.approx(GRAVITY * (44770.0 + 4200 + 3000 + 2 * 1900 + 2 * 1400), rel=1e-12)
+    primary = [e for e in model.suspension if e.name == "primary1_left"][0]
+    assert primary.stiffness[1, 1] == 15e6  # the motor bogie's longitudinal primary stiffness (x of the wheelset)
+    assert [e for e in model.suspension if e.name == "primary3_left"][0].stiffness[1, 1] == 10e6
+    model.mbs.Assemble()
+    assert wheel_loads(model).sum() == pytest.approx(params.weight, rel=5e-4)
+    for name, value in accelerations(model).items():
+        if not name.startswith("wheelset"):  # round-off (measured below 1e-14)
+            assert np.max(np.abs(value)) < 1e-9, name

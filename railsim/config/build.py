@@ -12,12 +12,13 @@ from __future__ import annotations
 import functools
 import logging
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from railsim.airspring.parameters import LOAD_TOLERANCE
-from railsim.config.schema import TrackInput, VehicleInput
+from railsim.config.schema import ELEMENT_AXES, ELEMENT_ROTATIONS, TrackInput, VehicleInput
 from railsim.config.yamlio import InputError
 from railsim.textio import TextFileError, read_csv
 from railsim.track import geometry as geo
@@ -25,7 +26,9 @@ from railsim.track import irregularity as irr
 from railsim.track.rails import RailPositions
 from railsim.vehicle.parameters import (
     GRAVITY,
+    Articulation,
     Body,
+    BogieKind,
     BumpStop,
     CarLayout,
     Coupler,
@@ -112,11 +115,26 @@ def build_irregularities(spec: TrackInput) -> irr.Irregularities | None:
 # ---- the car
 
 def vehicle_parameters(spec: VehicleInput) -> VehicleParameters:
-    """The car's physics parameters from its validated ``vehicle:`` block."""
+    """The car's physics parameters from its validated ``vehicle:`` block (a unit: car 1's, with the unit's
+    UnitParameters holding every car's)."""
+    car = _car_parameters(spec)
+    elements = tuple(_element(e) for e in spec.elements)  # (between the car's, or the unit's, bodies)
+    if spec.unit is None:
+        return replace(car, elements=elements)
+    cars = tuple(car if each is spec else _car_parameters(each) for each in spec.car_specs())
+    return replace(cars[0], unit=_unit(spec.unit, cars), elements=elements)
+
+
+def _car_parameters(spec: VehicleInput) -> VehicleParameters:
+    """One car's parameters (no unit, no described elements)."""
     g, s = spec.geometry, spec.secondary
     given = spec.layout
-    layout = (CarLayout(tuple(bogie.x for bogie in given.bogies), tuple(tuple(bogie.axles) for bogie in given.bogies))
-              if given is not None else None)  # None: two two-axle bogies from the geometry
+    layout = None  # None: two two-axle bogies from the geometry
+    if given is not None:
+        kinds = tuple(_bogie_kind(spec, bogie) for bogie in given.bogies)
+        layout = CarLayout(tuple(bogie.x for bogie in given.bogies),
+                           tuple(tuple(bogie.axles) for bogie in given.bogies),
+                           kinds if any(kind is not None for kind in kinds) else ())
     bogie_count = len(layout.bogies) if layout is not None else 2
     air = s.air_spring.parameters() if s.air_spring is not None else None
     if air is not None:  # the levelled car's load per spring sets each spring's pressure (docs/airspring.md)
@@ -147,24 +165,41 @@ def vehicle_parameters(spec: VehicleInput) -> VehicleParameters:
                   if spec.carbody.flexible is not None else None),
         anti_roll_bar=s.anti_roll_bar, traction_link=s.traction_link,
         bump_stop=BumpStop(tuple(s.bump_stop.displacement), tuple(s.bump_stop.force)) if s.bump_stop else None,
-        layout=layout, unit=_unit(spec.unit), elements=tuple(_element(e) for e in spec.elements))
+        layout=layout)
+
+
+def _bogie_kind(car: VehicleInput, bogie) -> BogieKind | None:
+    """A layout bogie's own frame, wheelsets and primary suspension, each the car's where not given; None: the
+    car's bogie."""
+    if bogie.bogie is None and bogie.wheelset is None and bogie.primary is None:
+        return None
+    frame, wheelset, primary = bogie.bogie or car.bogie, bogie.wheelset or car.wheelset, bogie.primary or car.primary
+    return BogieKind(Body(frame.mass, tuple(frame.inertia)), Body(wheelset.mass, tuple(wheelset.inertia)),
+                     tuple(primary.stiffness), tuple(primary.damping))
 
 
 def _element(spec) -> DescribedElement:
     table = np.array(spec.force_velocity.table(), dtype=float) if spec.force_velocity is not None else None
+    spring = spec.bump_stop.force_displacement if spec.bump_stop is not None else spec.force_displacement
     return DescribedElement(spec.name, tuple(spec.between), tuple(tuple(point) for point in spec.at),
-                            "xyz".index(spec.direction), spec.stiffness, spec.damping, table, spec.series_stiffness)
+                            (*ELEMENT_AXES, *ELEMENT_ROTATIONS).index(spec.direction), spec.stiffness,
+                            spec.damping, table, spec.series_stiffness,
+                            tuple(spring.one_sided()) if spring is not None else None,
+                            spec.bump_stop.clearance if spec.bump_stop is not None else 0.0)
 
 
-def _unit(spec) -> UnitParameters | None:
-    if spec is None:
-        return None
-    c = spec.coupler
-    assert c is not None  # the schema asks a unit for a coupler
-    coupler = Coupler(c.slack, tuple(c.stiffness.displacement), tuple(c.stiffness.force), c.damping)
+def _unit(spec, cars: tuple) -> UnitParameters:
+    c, joint = spec.coupler, spec.articulation
+    coupler = (Coupler(c.slack, tuple(c.stiffness.displacement), tuple(c.stiffness.force), c.damping)
+               if c is not None else None)
     gangway = (GangwayDamper(spec.gangway_damper.lateral, spec.gangway_damper.yaw)
                if spec.gangway_damper is not None else None)
-    return UnitParameters(spec.cars, spec.car_spacing, coupler, gangway)
+    articulation = None
+    if joint is not None:  # at the front car's secondary springs' top unless its height is given
+        height = joint.height if joint.height is not None else cars[0].secondary_height
+        articulation = Articulation((*joint.stiffness, joint.roll_stiffness),
+                                    (*joint.damping, *joint.rotational_damping), height)
+    return UnitParameters(cars, spec.car_spacing, coupler, gangway, articulation)
 
 
 def _vertical_damper(spec) -> VerticalDamper | None:

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING, Annotated, Literal
 
 import numpy as np
 import pydantic
-from pydantic import Field, model_validator
+from pydantic import Discriminator, Field, Tag, model_validator
 
 from railsim.airspring import (
     AirSpringParameters,
@@ -764,6 +764,11 @@ class BogieLayout(Strict):
 
     x: Annotated[Length, Field(ge=-30, le=30)]
     axles: list[Annotated[Length, Field(ge=-5, le=5)]] = Field(max_length=6)
+    # a bogie of another kind than the car's (e.g. a motor bogie and a trailer bogie under one car): its frame,
+    # its wheelsets and its primary suspension (per axlebox); None: the car's
+    bogie: MassInput | None = None
+    wheelset: MassInput | None = None
+    primary: SpringDamper3 | None = None
 
     @pydantic.field_validator("axles")
     @classmethod
@@ -842,41 +847,164 @@ class GangwayDamperInput(Strict):
     yaw: Annotated[RotationalDamping, Field(ge=0, le=1e9)] = 0.0
 
 
-class UnitInput(Strict):
-    """A unit of identical cars coupled in a row, car 1 in front."""
+class ArticulationInput(Strict):
+    """The joint of a Jacobs bogie between the two carbodies resting on it, at the bogie's centre: stiff along
+    x, y, z and in roll, free in pitch and yaw (so that the cars pitch over crests and yaw into curves)."""
 
-    cars: int = Field(ge=2, le=8, strict=True)
+    stiffness: list[Annotated[Stiffness, Field(gt=0, le=1e10)]] = Field(min_length=3, max_length=3)  # x, y, z
+    roll_stiffness: Annotated[RotationalStiffness, Field(ge=0, le=1e10)]
+    damping: list[Annotated[Damping, Field(ge=0, le=1e8)]] = Field(default=[0.0, 0.0, 0.0], min_length=3,
+                                                                    max_length=3)  # x, y, z
+    rotational_damping: list[Annotated[RotationalDamping, Field(ge=0, le=1e9)]] = Field(
+        default=[0.0, 0.0, 0.0], min_length=3, max_length=3)  # roll, pitch, yaw
+    height: Annotated[Length, Field(gt=0, le=5)] | None = None  # over the rail; None: the secondary springs' top
+
+
+def _which_cars(value) -> str:
+    return "tag-list" if isinstance(value, list) else "tag-count"
+
+
+class UnitInput(Strict):
+    """A unit of cars in a row, car 1 in front: ``cars`` identical ones (a count), or a list of cars, each the
+    vehicle's own description with that entry's keys over it. Joined by couplers, or resting on shared
+    (Jacobs) bogies with an ``articulation``."""
+
+    cars: Annotated[
+        Annotated[int, Tag("tag-count"), Field(ge=2, le=8, strict=True)]
+        | Annotated[list[VehicleInput], Tag("tag-list"), Field(min_length=2, max_length=8)],
+        Discriminator(_which_cars)]
     car_spacing: Annotated[Length, Field(gt=0, le=100)]  # carbody centre to carbody centre
     coupler: CouplerInput | None = None
     gangway_damper: GangwayDamperInput | None = None
+    articulation: ArticulationInput | None = None
 
     @model_validator(mode="after")
     def _coupled(self):
-        if self.coupler is None:
-            raise ValueError("coupler: a unit needs a coupler between its cars (cars with no coupling between "
-                             "them are not a unit)")
+        if self.coupler is None and self.articulation is None:
+            raise ValueError("coupler: a unit needs a coupler between its cars, or an articulation for Jacobs bogies "
+                             "(cars with no coupling between them are not a unit)")
+        if self.coupler is not None and self.articulation is not None:
+            raise ValueError("give coupler (cars coupled end to end) or articulation (cars on shared Jacobs bogies), "
+                             "not both")
         return self
 
 
+def _over(base: dict, update: dict) -> dict:
+    """``update`` over ``base``, as plain dicts: nested mappings merge, everything else replaces."""
+    merged = dict(base)
+    for key, value in update.items():
+        both = isinstance(value, dict) and isinstance(base.get(key), dict)
+        merged[key] = _over(base[key], value) if both else value
+    return merged
+
+
 ELEMENT_AXES = ("x", "y", "z")
+ELEMENT_ROTATIONS = ("roll", "pitch", "yaw")  # about body 0's x, y, z (joint axes 3, 4, 5)
+# a two-sided table is the mirror of its positive side to these tolerances (m, N): the units parser's round-off
+MIRROR_TOLERANCE = (1e-9, 1e-6)
+
+
+class ForceDisplacement(Strict):
+    """A spring's force (N) against its deflection (m) from the design position, positive in tension: the
+    law of elements.BUMP_STOP, which is odd (F(-d) = -F(d), the force against |d| with the sign of d).
+
+    Deflections all >= 0: a table from (0, 0), the same in compression (mirrored). Otherwise the table
+    spans both signs, passes through (0, 0) and is the mirror image of itself point by point (an
+    asymmetric spring is refused: BUMP_STOP cannot hold it). Linear between the points, the last slope
+    continued beyond them; both columns increase (a spring that stiffens or softens, never a drop).
+    """
+
+    displacement: list[Annotated[Length, Field(ge=-0.5, le=0.5)]] = Field(min_length=2, max_length=1000)
+    force: list[Annotated[Force, Field(ge=-1e7, le=1e7)]] = Field(min_length=2, max_length=1000)
+
+    @model_validator(mode="after")
+    def _curve(self):
+        if len(self.displacement) != len(self.force):
+            raise ValueError("displacement and force need the same number of points")
+        if any(b <= a for a, b in zip(self.displacement, self.displacement[1:])):
+            raise ValueError("displacement must increase")
+        if any(b <= a for a, b in zip(self.force, self.force[1:])):
+            raise ValueError("force must increase with displacement (a spring's table is monotonic)")
+        points = list(zip(self.displacement, self.force))
+        if min(self.displacement) >= 0:
+            if points[0] != (0.0, 0.0):
+                raise ValueError("a one-sided (mirrored) table starts at displacement 0 with force 0 (the element "
+                                 "is unloaded at the design position)")
+            return self
+        if (0.0, 0.0) not in points:
+            raise ValueError("a two-sided table passes through displacement 0 with force 0 (the element is "
+                             "unloaded at the design position)")
+        negative = [(-d, -f) for d, f in reversed(points) if d < 0]
+        positive = [(d, f) for d, f in points if d > 0]
+        dx, df = MIRROR_TOLERANCE
+        if len(negative) != len(positive) or any(abs(a - c) > dx or abs(b - e) > df
+                                                 for (a, b), (c, e) in zip(negative, positive)):
+            raise ValueError("an asymmetric table: the element's law (elements.BUMP_STOP) is odd, F(-d) = -F(d); "
+                             "give the side from (0, 0) (mirrored), or both sides as mirror images point by point")
+        return self
+
+    def one_sided(self) -> list:
+        """The (deflection >= 0, force) points, from (0, 0)."""
+        return [(d, f) for d, f in zip(self.displacement, self.force) if d >= 0]
+
+
+class ElementBumpStop(Strict):
+    """A bump stop: no force within +-``clearance`` of the design position, then ``force_displacement``
+    (one-sided, from (0, 0)) against the travel beyond the clearance, alike in both directions."""
+
+    clearance: Annotated[Length, Field(ge=0, le=0.2)]
+    force_displacement: ForceDisplacement
+
+    @model_validator(mode="after")
+    def _beyond_the_clearance(self):
+        if min(self.force_displacement.displacement) < 0:
+            raise ValueError("force_displacement: a bump stop's table is against the travel beyond the clearance, "
+                             "alike both ways: give it one-sided, from (0, 0)")
+        return self
+
+
+# the SI unit of stiffness and damping along an axis and about one
+_ELEMENT_UNITS = {"stiffness": ("N/m", "N*m/rad"), "damping": ("N*s/m", "N*m*s/rad")}
 
 
 class ElementInput(Strict):
     """An extra suspension element from the description (docs/vehicle.md, "Elements from the
     description"): between two named bodies of the car (``between``: body 0, body 1), attached at
     ``at`` (a point in each body's frame, from its centre of gravity), acting along ``direction`` of
-    body 0's frame. A ``stiffness`` (with a ``damping`` if given: a linear spring-damper), a linear
-    ``damping`` or a ``force_velocity`` table (a damper), the damper with its end bushes'
-    ``series_stiffness`` if given (a Maxwell element). It starts unloaded at the design position."""
+    body 0's frame (x, y, z), or about it (roll, pitch, yaw: about x, y, z). A ``stiffness`` (with a
+    ``damping`` if given: a linear spring-damper), a linear ``damping`` or a ``force_velocity`` table (a
+    damper), the damper with its end bushes' ``series_stiffness`` if given (a Maxwell element); along an
+    axis also a ``force_displacement`` table (a nonlinear spring) or a ``bump_stop``. About an axis,
+    stiffness is in N*m/rad and damping in N*m*s/rad. It starts unloaded at the design position."""
 
     name: str = Field(pattern=r"^[a-z][a-z0-9_]*$", max_length=60)
     between: list[str] = Field(min_length=2, max_length=2)
     at: list[list[Annotated[Length, Field(ge=-30, le=30)]]] = Field(min_length=2, max_length=2)
-    direction: Literal["x", "y", "z"]
-    stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)] | None = None
-    damping: Annotated[Damping, Field(gt=0, le=1e8)] | None = None
+    direction: Literal["x", "y", "z", "roll", "pitch", "yaw"]
+    # parsed in the direction's units (_in_the_direction_s_units)
+    stiffness: Annotated[float, Field(gt=0, le=1e10)] | None = None
+    damping: Annotated[float, Field(gt=0, le=1e8)] | None = None
     force_velocity: ForceVelocity | None = None
     series_stiffness: Annotated[Stiffness, Field(gt=0, le=1e10)] | None = None
+    force_displacement: ForceDisplacement | None = None
+    bump_stop: ElementBumpStop | None = None
+
+    @pydantic.field_validator("stiffness", "damping", mode="before")
+    @classmethod
+    def _in_the_direction_s_units(cls, value, info):
+        """N/m and N*s/m along x, y, z; N*m/rad and N*m*s/rad about roll, pitch, yaw."""
+        if value is None:
+            return None
+        direction = info.data.get("direction")
+        si_unit = _ELEMENT_UNITS[info.field_name][direction in ELEMENT_ROTATIONS]
+        try:
+            return to_si(value, si_unit)
+        except UnitError as error:
+            raise ValueError(f"about {direction}: {error}" if direction in ELEMENT_ROTATIONS else str(error)) from None
+
+    @property
+    def rotational(self) -> bool:
+        return self.direction in ELEMENT_ROTATIONS
 
     @model_validator(mode="after")
     def _one_law(self):
@@ -884,14 +1012,78 @@ class ElementInput(Strict):
             raise ValueError("at: give two points [x, y, z], one in each body's frame")
         if self.between[0] == self.between[1]:
             raise ValueError(f"between: an element joins two different bodies, got {self.between[0]} twice")
+        tables = [key for key in ("force_displacement", "bump_stop") if getattr(self, key) is not None]
+        if tables and self.rotational:
+            raise ValueError(f"{tables[0]}: a table acts along x, y or z only, not about {self.direction} "
+                             "(elements.BUMP_STOP tabulates the joint's displacement, not its rotation)")
+        others = [key for key in ("stiffness", "damping", "force_velocity", "series_stiffness", *tables[1:])
+                  if getattr(self, key) is not None]
+        if tables and others:
+            raise ValueError(f"{tables[0]} is the element's whole law: give it without {', '.join(others)}")
         if self.damping is not None and self.force_velocity is not None:
             raise ValueError("give one of damping and force_velocity, not both")
-        if self.stiffness is None and self.damping is None and self.force_velocity is None:
-            raise ValueError("give stiffness (with damping if any), damping or force_velocity")
+        if not tables and self.stiffness is None and self.damping is None and self.force_velocity is None:
+            raise ValueError("give stiffness (with damping if any), damping, force_velocity, force_displacement "
+                             "or bump_stop")
         if self.stiffness is not None and (self.force_velocity is not None or self.series_stiffness is not None):
             raise ValueError("stiffness makes a linear spring-damper: give it with damping only (no force_velocity "
                              "or series_stiffness)")
+        if self.rotational:
+            if self.force_velocity is not None or self.series_stiffness is not None:
+                raise ValueError(f"about {self.direction}: give stiffness (N*m/rad) and/or damping (N*m*s/rad) only "
+                                 "(the table damper and the Maxwell element act along x, y or z)")
+            if any(body.startswith("wheelset") for body in self.between):
+                raise ValueError(f"about {self.direction}: a rotational element joins the carbody and the bogies (a "
+                                 "wheelset spins: its angles to body 0 grow without bound)")
         return self
+
+
+def standard_element_names(secondaries: list, wheelsets: int, gaps: int = 0, joint: str = "coupler") -> set:
+    """The names assembly._suspension and _inter_car give the standard suspension elements of a car or unit
+    (``secondaries``: each bogie's secondary suspension, front to back over the unit; the number of wheelsets;
+    of gaps between cars, and what joins them: "coupler" (with its gangway damper) or "articulation"): a
+    described element must not take one, its channels would be the standard element's
+    (tests/test_vehicle_elements.py checks that the two agree)."""
+    names = {f"primary{k + 1}_{side}" for k in range(wheelsets) for side in ("left", "right")}
+    names |= {f"{joint}{k + 1}" for k in range(gaps)} | ({f"gangway_damper{k + 1}" for k in range(gaps)}
+                                                         if joint == "coupler" else set())
+    for i, secondary in enumerate(secondaries, start=1):
+        spring = "air_spring" if secondary.air_spring is not None else "secondary"
+        names |= {f"{spring}{2 * i - 1}", f"{spring}{2 * i}"}
+        names.add(f"bogie{i}_link_damper_arb")
+        if secondary.vertical_damper is not None:
+            names |= {f"bogie{i}_vertical_damper_left", f"bogie{i}_vertical_damper_right"}
+        if secondary.yaw_damper is not None:
+            names |= {f"bogie{i}_yaw_damper_left", f"bogie{i}_yaw_damper_right"}
+        if secondary.bump_stop is not None:
+            names.add(f"bogie{i}_bump_stop")
+    return names
+
+
+def _bodies_and_standard_names(data: dict) -> tuple:
+    """(the body names, as assembly.body_names gives them; the standard elements' names) of the car or unit whose
+    validated fields are ``data`` (a VehicleInput's, up to its elements)."""
+    layout, secondary, unit = data.get("layout"), data["secondary"], data.get("unit")
+    own = [len(bogie.axles) for bogie in layout.bogies] if layout is not None else [2, 2]
+    if unit is None:
+        cars = [(own, secondary)]
+    elif isinstance(unit.cars, int):
+        cars = [(own, secondary)] * unit.cars
+    else:
+        cars = [([len(axles) for _, axles in car.bogie_axles()], car.secondary) for car in unit.cars]
+    shared = unit is not None and unit.articulation is not None  # Jacobs: a car's front bogie is the one ahead's
+    axles, secondaries = [], []
+    for k, (counts, car_secondary) in enumerate(cars):
+        for i, count in enumerate(counts):
+            if not (shared and k > 0 and i == 0):
+                axles.append(count)
+                secondaries.append(car_secondary)
+    carbodies = ["carbody"] if unit is None else [f"car{c + 1}_carbody" for c in range(len(cars))]
+    bodies = (carbodies + [f"bogie{i + 1}" for i in range(len(axles))]
+              + [f"wheelset{k + 1}" for k in range(sum(axles))])
+    standard = standard_element_names(secondaries, sum(axles), len(cars) - 1,
+                                      "articulation" if shared else "coupler")
+    return bodies, standard
 
 
 def _metres(values) -> str:
@@ -915,31 +1107,53 @@ class VehicleInput(Strict):
     # extra suspension elements between named bodies (docs/vehicle.md, "Elements from the description")
     elements: list[ElementInput] = Field(default=[], max_length=100)
 
+    @model_validator(mode="before")
+    @classmethod
+    def _cars_of_the_unit(cls, data):
+        """A unit's list of cars: each entry is this vehicle's description (without its ``unit`` and
+        ``elements``) with the entry's keys over it (nested mappings merge, the rest replaces)."""
+        unit = data.get("unit") if isinstance(data, dict) else None
+        if not isinstance(unit, dict) or not isinstance(unit.get("cars"), list):
+            return data
+        base = {key: value for key, value in data.items() if key not in ("unit", "elements")}
+        cars = []
+        for k, entry in enumerate(unit["cars"]):
+            if isinstance(entry, dict):
+                for key in ("unit", "elements"):
+                    if key in entry:
+                        raise ValueError(f"unit.cars.{k}.{key}: a car of a unit takes no {key}: of its own (give it "
+                                         "on the unit's vehicle)")
+                entry = _over(base, entry)
+            cars.append(entry)
+        return {**data, "unit": {**unit, "cars": cars}}
+
     @pydantic.field_validator("elements")
     @classmethod
     def _elements_on_the_car(cls, elements: list, info) -> list:
-        """Unique names; bodies that exist on this car (its layout); a wheelset only as body 1, at a point
-        on its axle (x = z = 0: the point does not move with the wheel's spin); one car only."""
+        """Unique names, none of them a standard suspension element's; bodies that exist on this car (its
+        layout); a wheelset only as body 1, at a point on its axle (x = z = 0: the point does not move with
+        the wheel's spin); one car only."""
         if not elements:
             return elements
-        if info.data.get("unit") is not None:
-            raise ValueError("built for one car only: a unit's cars take no extra elements (yet)")
-        layout = info.data.get("layout")
-        if layout is not None:
-            bogies, wheelsets = len(layout.bogies), sum(len(bogie.axles) for bogie in layout.bogies)
-        else:
-            bogies, wheelsets = 2, 4
-        bodies = ["carbody"] + [f"bogie{i + 1}" for i in range(bogies)] + [f"wheelset{k + 1}" for k in range(wheelsets)]
+        if any(info.data.get(key) is None for key in ("secondary",)) or not {"layout", "unit"} <= info.data.keys():
+            return elements  # the car itself is refused already, and that error is reported
+        bodies, standard = _bodies_and_standard_names(info.data)
+        carbodies = [body for body in bodies if body.endswith("carbody")]
+        bogies = sum(body.startswith("bogie") for body in bodies)
+        wheelsets = sum(body.startswith("wheelset") for body in bodies)
         seen: set = set()
         for k, element in enumerate(elements):
             where = f"{k} ({element.name})"
             if element.name in seen:
                 raise ValueError(f"{where}: the name {element.name} is given twice (names must be unique)")
+            if element.name in standard:
+                raise ValueError(f"{where}: the name {element.name} is the car's standard suspension element's "
+                                 "(its channels would be that element's): choose another")
             seen.add(element.name)
             for body in element.between:
                 if body not in bodies:
-                    raise ValueError(f"{where}: between: no body {body} on this car (its bodies: carbody, "
-                                     f"bogie1..{bogies}, wheelset1..{wheelsets})")
+                    raise ValueError(f"{where}: between: no body {body} on this {'unit' if len(carbodies) > 1 else 'car'}"
+                                     f" (its bodies: {', '.join(carbodies)}, bogie1..{bogies}, wheelset1..{wheelsets})")
             if element.between[0].startswith("wheelset"):
                 raise ValueError(f"{where}: between: body 0 gives the joint's axes; put the wheelset second")
             if element.between[1].startswith("wheelset") and (element.at[1][0] != 0 or element.at[1][2] != 0):
@@ -959,29 +1173,66 @@ class VehicleInput(Strict):
 
     def wheelset_positions(self) -> list[float]:
         """x of every wheelset from the carbody's centre of gravity, front to back (m)."""
-        if self.layout is None:
-            a, lb = self.geometry.semi_wheelbase, self.geometry.semi_bogie_distance
-            return [lb + a, lb - a, -lb + a, -lb - a]
-        return [bogie.x + dx for bogie in self.layout.bogies for dx in bogie.axles]
+        return [x + dx for x, axles in self.bogie_axles() for dx in axles]
+
+    def car_specs(self) -> list:
+        """Each car's description, front to back: this one's (no unit), or a unit's (identical cars: this one
+        repeated)."""
+        if self.unit is None:
+            return [self]
+        if isinstance(self.unit.cars, int):
+            return [self] * self.unit.cars
+        return list(self.unit.cars)
 
     def unit_wheelset_positions(self) -> list[float]:
-        """x of every wheelset of the unit from car 1's centre of gravity, front to back (m); one car: its own."""
-        axles = self.wheelset_positions()
-        cars, spacing = (self.unit.cars, self.unit.car_spacing) if self.unit is not None else (1, 0.0)
-        return [x - car * spacing for car in range(cars) for x in axles]
+        """x of every wheelset of the unit from car 1's centre of gravity, front to back (m); one car: its own.
+        A Jacobs bogie's axles count once (VehicleParameters.unit_wheelset_positions)."""
+        spacing = self.unit.car_spacing if self.unit is not None else 0.0
+        shared = self.unit is not None and self.unit.articulation is not None
+        positions: list[float] = []
+        for car, spec in enumerate(self.car_specs()):
+            axles = spec.wheelset_positions()
+            if shared and car > 0:  # its front bogie is the car ahead's rear one
+                axles = axles[len(spec.bogie_axles()[0]):]
+            positions += [x - car * spacing for x in axles]
+        return positions
+
+    def bogie_axles(self) -> list:
+        """(bogie centre x, its axles' x from the centre) of each bogie, front to back (m)."""
+        if self.layout is None:
+            a, lb = self.geometry.semi_wheelbase, self.geometry.semi_bogie_distance
+            return [(lb, [a, -a]), (-lb, [a, -a])]
+        return [(bogie.x, list(bogie.axles)) for bogie in self.layout.bogies]
 
     @model_validator(mode="after")
     def _cars_apart(self):
+        """Every car on one wheel-rail contact; neighbouring cars' wheelsets apart (coupled) or their shared
+        bogie one (Jacobs); one car only for a flexible carbody or a pneumatic circuit."""
         if self.unit is None:
             return self
-        axles = self.wheelset_positions()
-        length = axles[0] - axles[-1]
-        if self.unit.car_spacing - length < 2 * self.geometry.wheel_radius:
-            raise ValueError(f"unit.car_spacing {self.unit.car_spacing:g} m: the cars' wheelsets would overlap (a "
-                             f"car's wheelsets span {length:g} m; the spacing must exceed that by a wheel's diameter, "
-                             f"{2 * self.geometry.wheel_radius:g} m)")
-        if self.carbody.flexible is not None or self.secondary.circuit is not None:
-            raise ValueError("unit: a flexible carbody or a pneumatic circuit is built for one car only")
+        cars, spacing = self.car_specs(), self.unit.car_spacing
+        diameter = 2 * self.geometry.wheel_radius
+        for k, car in enumerate(cars):
+            if car.carbody.flexible is not None or car.secondary.circuit is not None:
+                raise ValueError("unit: a flexible carbody or a pneumatic circuit is built for one car only")
+            if k and (car.geometry.wheel_radius != self.geometry.wheel_radius or car.contact != self.contact):
+                raise ValueError(f"unit.cars.{k}: car {k + 1}'s wheels (geometry.wheel_radius, contact) differ from "
+                                 "car 1's: the unit runs on one wheel-rail contact")
+        for k, (ahead, behind) in enumerate(zip(cars, cars[1:])):
+            rear, front = ahead.bogie_axles()[-1], behind.bogie_axles()[0]
+            if self.unit.articulation is not None:
+                apart = rear[0] - (front[0] - spacing)
+                if abs(apart) > 1e-3 or rear[1] != front[1]:
+                    raise ValueError(f"unit.articulation: car {k + 1}'s rearmost bogie (x {rear[0]:g} m, axles "
+                                     f"{_metres(rear[1])}) and car {k + 2}'s frontmost (x {front[0]:g} m, axles "
+                                     f"{_metres(front[1])}) are one Jacobs bogie: at car_spacing {spacing:g} m they "
+                                     f"need the same axles and bogie x differing by the spacing ({apart:g} m off)")
+                continue
+            gap = (rear[0] + rear[1][-1]) - (front[0] + front[1][0] - spacing)
+            if gap < diameter:
+                raise ValueError(f"unit.car_spacing {spacing:g} m: cars {k + 1} and {k + 2}'s wheelsets would "
+                                 f"overlap ({gap:g} m apart; the spacing must leave at least a wheel's diameter, "
+                                 f"{diameter:g} m, between car {k + 1}'s rear axle and car {k + 2}'s front axle)")
         return self
 
     @model_validator(mode="after")
@@ -995,6 +1246,9 @@ class VehicleInput(Strict):
                 raise ValueError(f"layout.bogies: wheelsets {k + 1} and {k + 2} are {ahead - behind:g} m apart, less "
                                  f"than a wheel's diameter ({diameter:g} m)")
         return self
+
+
+UnitInput.model_rebuild()  # its cars are VehicleInputs
 
 
 class VehicleSpec(Strict):

@@ -154,8 +154,9 @@ def _short(part) -> str:
 
 
 def _clean(location) -> tuple:
-    """The error location without pydantic's internal steps (validator names, union members)."""
-    return tuple(part for part in location if not str(part).startswith("function-"))
+    """The error location without pydantic's internal steps (validator names, union members, the tags of
+    a discriminated union: "tag-...")."""
+    return tuple(part for part in location if not str(part).startswith(("function-", "tag-")))
 
 
 __all__ = ["Area", "Damping", "Density", "Dimensionless", "Force", "ForcePerRadian", "Frequency", "Length", "Mass",

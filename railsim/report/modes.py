@@ -16,24 +16,24 @@ DRAWN_AMPLITUDE = 0.35  # m: the largest displacement of a drawn mode shape
 def _outlines(spec) -> dict:
     """Body -> (x, z of its centre of gravity, half length, half width, half height, outline centre
     height over the CG) for the drawings (m)."""
-    g, r0 = spec.geometry, spec.geometry.wheel_radius
-    if spec.layout is not None:  # the bogies front to back: (centre x, its axles' x from the centre)
-        gear = [(bogie.x, tuple(bogie.axles)) for bogie in spec.layout.bogies]
-    else:
-        axles = (g.semi_wheelbase, -g.semi_wheelbase)
-        gear = [(g.semi_bogie_distance, axles), (-g.semi_bogie_distance, axles)]
-    reach = max(abs(xb + dx) for xb, axles in gear for dx in axles)  # the farthest axle from the carbody centre
-    unit = getattr(spec, "unit", None)  # a unit: every car, car 1 at x = 0, named as the model names them
-    cars, spacing = (unit.cars, unit.car_spacing) if unit is not None else (1, 0.0)
+    r0 = spec.geometry.wheel_radius
+    unit = spec.unit  # a unit: every car, car 1 at x = 0, named as the model names them
+    spacing = unit.car_spacing if unit is not None else 0.0
+    shared = unit is not None and unit.articulation is not None  # Jacobs: a car's front bogie is the one ahead's
     bodies = {}
     bogie, number = 0, 0
-    for car in range(cars):
+    for car, car_spec in enumerate(spec.car_specs()):
+        gear = car_spec.bogie_axles()  # (centre x, its axles' x from the centre), front to back
+        reach = max(abs(xb + dx) for xb, axles in gear for dx in axles)  # the farthest axle from the carbody centre
         shift = -car * spacing
         half = min(reach + 2.0, spacing / 2 - 0.1) if unit is not None else reach + 2.0
         name = f"car{car + 1}_carbody" if unit is not None else "carbody"
-        bodies[name] = (shift, g.carbody_cg_height, half, CARBODY_HALF_WIDTH, 1.2, 0.6)
-        for xb, axles in gear:
+        bodies[name] = (shift, car_spec.geometry.carbody_cg_height, half, CARBODY_HALF_WIDTH, 1.2, 0.6)
+        for k, (xb, axles) in enumerate(gear):
+            if shared and car > 0 and k == 0:
+                continue
             bogie += 1
+            g = car_spec.geometry
             bodies[f"bogie{bogie}"] = (shift + xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
                                        g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
             for dx in axles:

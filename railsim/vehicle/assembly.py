@@ -1,6 +1,7 @@
 """Assembly of the car in Exudyn: one carbody on its bogies, each bogie on its wheelsets
-(VehicleParameters.running_gear: by default two bogies of two wheelsets); or a unit of identical
-such cars in a row with couplers and gangway dampers between them (VehicleParameters.unit).
+(VehicleParameters.running_gear: by default two bogies of two wheelsets); or a unit of such cars
+(alike or not) in a row, with couplers and gangway dampers between them, or resting on shared
+Jacobs bogies (VehicleParameters.unit, unit_bogies).
 
 Bodies are rigid 6-DOF; wheelsets spin at the running speed. Static preloads are built in, so
 the vehicle starts settled on ideal track: every spring carries its share of the weight at the
@@ -25,6 +26,7 @@ import numpy as np
 from railsim.airspring import circuit as air_circuit
 from railsim.airspring import kernel as air_kernel
 from railsim.airspring.connector import AirSpringConnector
+from railsim.channels import ROTATION_PATTERNS
 from railsim.track.model import TrackLumped
 from railsim.vehicle import elements as el
 from railsim.vehicle.compiled import CompiledForces
@@ -99,6 +101,9 @@ class Element:
     air: tuple | None = None
     flex_point: int = -1  # on a flexible carbody: the body-1 marker's point in the kernel's shape table
     load: float = 0.0  # the static vertical load it carries (N): the secondary springs' shares of the carbody
+    # the joint channels it records beyond force and displacement (channels.ROTATION_PATTERNS: a described
+    # rotational element's moment, and its rotation where it has a stiffness, the kernel computing the angles then)
+    rotation_channels: tuple = ()
 
 
 def _add_body(mbs, body: Body, position, velocity, angular_velocity, explicit: bool, gravity: bool = True):
@@ -369,57 +374,58 @@ def _air_spring_at(p: VehicleParameters, load: float):
     return air.with_tilt_estimate(AIR_SPRING_HEIGHT, load)
 
 
-def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: list, wheelset_z: list,
-                first_bogie: int = 0, first_wheelset: int = 0) -> list:
-    """The car's suspension elements, in the kernel's order: per bogie, front to back, its primary
-    springs (its wheelsets front to back, left then right), its secondary springs, its other elements.
-    ``wheelset_z``: each wheelset's height at its static approach. In a unit, ``first_bogie`` and
-    ``first_wheelset`` are the car's first bogie's and wheelset's indices over the unit (the names count
-    over the unit, front to back)."""
-    r0, gear = p.wheel_radius, p.running_gear
-    carbody_shares = p.carbody_shares()  # per bogie
-    primary_loads = p.primary_loads()  # per axlebox, per wheelset
-    kx, ky, kz = p.primary_stiffness
-    cx, cy, cz = p.primary_damping
-    top_local_z = p.secondary_height - p.carbody_cg_height
-    bottom_local_z = p.secondary_height - AIR_SPRING_HEIGHT - p.bogie_cg_height
-    centre_local_z = bottom_local_z + p.bogie_cg_height - p.carbody_cg_height  # the carbody at the bogie's level
+def _suspension(p: VehicleParameters, carbodies: list, bogies: list, wheelsets: list, wheelset_z: list) -> list:
+    """The unit's suspension elements, in the kernel's order: per bogie of the unit (VehicleParameters.unit_bogies),
+    front to back, its primary springs (its wheelsets front to back, left then right), its secondary springs, its
+    other elements, and on a Jacobs bogie the articulation. A bogie's elements are its owner car's (its front car),
+    between the bogie and that car's carbody; its secondary springs carry every carbody resting on it.
+    ``wheelset_z``: each wheelset's height at its static approach. Names count bogies and wheelsets over the
+    unit, front to back."""
+    cars = p.car_parameters
+    carbody_shares = p.carbody_shares()  # per bogie of the unit
+    primary_loads = p.primary_loads()  # per axlebox, per wheelset of the unit
     elements = []
-    number = 0  # wheelsets so far (they are numbered front to back over the car)
-    for car_bogie, (xb, bogie) in enumerate(zip(gear.bogies, bogies)):
-        i = car_bogie + first_bogie  # over the unit (the names)
-        spring_load = carbody_shares[car_bogie] / 2  # per bogie side
-        for dx in gear.axles[car_bogie]:
+    number = 0  # wheelsets so far
+    for i, (unit_bogie, bogie) in enumerate(zip(p.unit_bogies(), bogies)):
+        c = cars[unit_bogie.owner]  # its suspension's parameters
+        carbody, xb = carbodies[unit_bogie.owner], unit_bogie.local_x[0]
+        r0 = c.wheel_radius
+        kx, ky, kz = unit_bogie.kind.primary_stiffness
+        cx, cy, cz = unit_bogie.kind.primary_damping
+        top_local_z = c.secondary_height - c.carbody_cg_height
+        bottom_local_z = c.secondary_height - AIR_SPRING_HEIGHT - c.bogie_cg_height
+        centre_local_z = bottom_local_z + c.bogie_cg_height - c.carbody_cg_height  # the carbody at the bogie's level
+        spring_load = carbody_shares[i] / 2  # per bogie side
+        for dx in unit_bogie.axles:
             ws = wheelsets[number]
             gap = r0 - wheelset_z[number]  # the wheelset's marker lies this much below the bogie's
-            primary_load = primary_loads[number]  # (the car's own wheelset index)
+            primary_load = primary_loads[number]
             number += 1
-            name_number = number + first_wheelset
             for side in (1.0, -1.0):
                 # on the axle's axis (spin-free); the marker frames turn the axle (body y) into their x axis,
                 # so that in the joint the wheelset's spin is the first Tait-Bryan angle (never singular)
                 elements.append(Element(
-                    f"primary{name_number}_{'left' if side > 0 else 'right'}", el.LINEAR, bogie, ws,
-                    (dx, side * p.primary_lateral, r0 - p.bogie_cg_height), (0, side * p.primary_lateral, 0),
+                    f"primary{number}_{'left' if side > 0 else 'right'}", el.LINEAR, bogie, ws,
+                    (dx, side * c.primary_lateral, r0 - c.bogie_cg_height), (0, side * c.primary_lateral, 0),
                     AXLE_AS_X, AXLE_AS_X, np.diag([ky, kx, kz, 0, 0, 0]), np.diag([cy, cx, cz, 0, 0, 0]),
                     (0.0, 0.0, -gap - primary_load / kz, 0, 0, 0), AXLE_JOINT_AXES))  # pushes the wheelset down
         for n, side in enumerate((1.0, -1.0)):
-            bottom, top = (0, side * p.secondary_lateral, bottom_local_z), (xb, side * p.secondary_lateral, top_local_z)
-            if p.air_spring is not None:
+            bottom, top = (0, side * c.secondary_lateral, bottom_local_z), (xb, side * c.secondary_lateral, top_local_z)
+            if c.air_spring is not None:
                 elements.append(Element(f"air_spring{2 * i + n + 1}", el.AIR_SPRING, bogie, carbody, bottom, top,
-                                        air=(_air_spring_at(p, spring_load), AIR_SPRING_HEIGHT, spring_load),
+                                        air=(_air_spring_at(c, spring_load), AIR_SPRING_HEIGHT, spring_load),
                                         load=spring_load))
             else:
-                assert p.linear_secondary is not None
-                stiffness, damping, bending = (p.linear_secondary.stiffness, p.linear_secondary.damping,
-                                               p.linear_secondary.bending)
+                assert c.linear_secondary is not None
+                stiffness, damping, bending = (c.linear_secondary.stiffness, c.linear_secondary.damping,
+                                               c.linear_secondary.bending)
                 elements.append(Element(f"secondary{2 * i + n + 1}", el.LINEAR, bogie, carbody, bottom, top,
                                         stiffness=np.diag([*stiffness, bending, bending, 0.0]),
                                         damping=np.diag([*damping, 0.0, 0.0, 0.0]),
                                         offset=(0, 0, AIR_SPRING_HEIGHT + spring_load / stiffness[2], 0, 0, 0),
                                         load=spring_load))
-        if p.vertical_damper is not None:
-            vertical = p.vertical_damper
+        if c.vertical_damper is not None:
+            vertical = c.vertical_damper
             for side in (1.0, -1.0):
                 spacing = side * vertical.lateral_semi_spacing
                 elements.append(_damper(f"bogie{i + 1}_vertical_damper_{'left' if side > 0 else 'right'}",
@@ -430,10 +436,10 @@ def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: li
         # carbody above it, in the bogie's frame
         elements.append(Element(f"bogie{i + 1}_link_damper_arb", el.LINEAR, bogie, carbody, (0, 0, bottom_local_z),
                                 (xb, 0, centre_local_z),
-                                stiffness=np.diag([p.traction_link, 0, 0, p.anti_roll_bar, 0, 0]),
-                                damping=np.diag([0, p.lateral_damper, 0, 0, 0, 0])))
-        if p.yaw_damper is not None:
-            yaw = p.yaw_damper
+                                stiffness=np.diag([c.traction_link, 0, 0, c.anti_roll_bar, 0, 0]),
+                                damping=np.diag([0, c.lateral_damper, 0, 0, 0, 0])))
+        if c.yaw_damper is not None:
+            yaw = c.yaw_damper
             for side in (1.0, -1.0):
                 name = f"bogie{i + 1}_yaw_damper_{'left' if side > 0 else 'right'}"
                 spacing = side * yaw.lateral_semi_spacing
@@ -444,11 +450,31 @@ def _suspension(p: VehicleParameters, carbody: dict, bogies: list, wheelsets: li
                 else:
                     elements.append(Element(name, el.MAXWELL, bogie, carbody, *ends, axis=0,
                                             series=yaw.series_stiffness, damper=yaw.damping))
-        if p.bump_stop is not None:
+        if c.bump_stop is not None:
             elements.append(Element(f"bogie{i + 1}_bump_stop", el.BUMP_STOP, bogie, carbody, (0, 0, bottom_local_z),
                                     (xb, 0, centre_local_z), axis=1,
-                                    table=p.bump_stop.table()))
+                                    table=c.bump_stop.table()))
+        if len(unit_bogie.cars) == 2:
+            elements.append(_articulation(p, unit_bogie, carbodies))
     return elements
+
+
+def _articulation(p: VehicleParameters, bogie, carbodies: list) -> Element:
+    """The joint of a Jacobs bogie (``articulationK``, between cars K and K + 1) at the bogie's centre and the
+    articulation's height: LINEAR, stiff along x, y, z and in roll, free in pitch and yaw, in the front
+    carbody's axes. It carries the rear car's share on the bogie (its offset along z: the joint pushes the rear
+    carbody up and the front one down by that share, which the front car's springs on the bogie carry)."""
+    assert p.unit is not None and p.unit.articulation is not None
+    joint = p.unit.articulation
+    front, rear = bogie.cars
+    cars = p.car_parameters
+    bogie_index = p.unit_bogies().index(bogie)
+    load = dict(p.resting_shares(rear))[bogie_index] * cars[rear].carbody.mass * GRAVITY
+    kx, ky, kz, k_roll = joint.stiffness
+    local0, local1 = ((x, 0.0, joint.height - cars[car].carbody_cg_height) for car, x in zip(bogie.cars, bogie.local_x))
+    return Element(f"articulation{front + 1}", el.LINEAR, carbodies[front], carbodies[rear], local0, local1,
+                   stiffness=np.diag([kx, ky, kz, k_roll, 0.0, 0.0]), damping=np.diag(joint.damping),
+                   offset=(0.0, 0.0, load / kz, 0.0, 0.0, 0.0))
 
 
 def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactParameters, speed: float,
@@ -477,35 +503,34 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
     """
     system = exu.SystemContainer()
     mbs = system.AddSystem()
-    r0, gear = p.wheel_radius, p.running_gear
+    r0 = p.wheel_radius  # (every car's: the schema asks a unit's cars for one wheel and contact)
     v = (speed, 0.0, 0.0)
     in_kernel = compiled and explicit
     exudyn_gravity = not in_kernel  # gravity as Exudyn loads on the readable path, in the compiled kernel otherwise
-    carbodies = [_add_body(mbs, p.carbody, (x0 + offset, 0, p.carbody_cg_height), v, (0, 0, 0), explicit,
-                           exudyn_gravity) for offset in p.car_offsets]  # one per car, car 1 (at x0) in front
+    cars = p.car_parameters
+    carbodies = [_add_body(mbs, c.carbody, (x0 + offset, 0, c.carbody_cg_height), v, (0, 0, 0), explicit,
+                           exudyn_gravity) for c, offset in zip(cars, p.car_offsets)]  # per car, car 1 (at x0) in front
     carbody = carbodies[0]
-    car_loads = p.static_wheel_loads()  # per wheelset of a car, front to back
-    wheel_loads = p.unit_wheel_loads()  # per wheelset of the unit
+    wheel_loads = p.static_wheel_loads()  # per wheelset of the unit, front to back
     # a creep law without a compiled form runs on the readable contact (wheelrail.laws; slow, and it says so)
     compiled_contact = in_kernel and frames is None and builtin_contact is None and contact.compiled
     on_track = track if (compiled_contact or builtin_contact is not None) else None
     # each centred wheelset sinks into the rails by its static approach, and the rails by the track's deflection
-    car_z = [r0 - model.static_approach(q) - (on_track.static_deflection(q) if on_track is not None else 0.0)
-             for q in car_loads]  # per wheelset of a car (every car alike)
-    wheelset_z = car_z * p.cars
+    wheelset_z = [r0 - model.static_approach(q) - (on_track.static_deflection(q) if on_track is not None else 0.0)
+                  for q in wheel_loads]
     bogies: list[dict] = []
     wheelsets: list[dict] = []
     elements: list = []  # WheelRailElement per wheelset, or the CompiledForces carrying their contact
-    for offset in p.car_offsets:
-        for xb, axles in zip(gear.bogies, gear.axles):
-            bogies.append(_add_body(mbs, p.bogie, (x0 + offset + xb, 0, p.bogie_cg_height), v, (0, 0, 0), explicit,
-                                    exudyn_gravity))
-            for dx in axles:
-                ws = _add_body(mbs, p.wheelset, (x0 + offset + xb + dx, 0, wheelset_z[len(wheelsets)]), v,
-                               (0, speed / r0 if spin else 0.0, 0), explicit, exudyn_gravity)
-                wheelsets.append(ws)
-                if not spin:
-                    _gyroscopic_torque(mbs, ws, p.wheelset.inertia[1], speed / r0)
+    for unit_bogie in p.unit_bogies():
+        owner, kind = cars[unit_bogie.owner], unit_bogie.kind  # its front car's geometry; its own parts
+        bogies.append(_add_body(mbs, kind.frame, (x0 + unit_bogie.x, 0, owner.bogie_cg_height), v, (0, 0, 0),
+                                explicit, exudyn_gravity))
+        for dx in unit_bogie.axles:
+            ws = _add_body(mbs, kind.wheelset, (x0 + unit_bogie.x + dx, 0, wheelset_z[len(wheelsets)]), v,
+                           (0, speed / r0 if spin else 0.0, 0), explicit, exudyn_gravity)
+            wheelsets.append(ws)
+            if not spin:
+                _gyroscopic_torque(mbs, ws, kind.wheelset.inertia[1], speed / r0)
     rigid = [*carbodies, *bogies, *wheelsets]  # the rigid bodies in slot order
     named = list(zip(body_names(p), rigid))
     for slot, body in enumerate(rigid):
@@ -530,14 +555,9 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             elements.append(WheelRailElement(mbs, ws["body"], ws["node"], model, contact, height=r0,
                                              rails_at=rails_at, name=f"wheelset{k + 1}", frames=frames,
                                              nominal_spin=0.0 if spin else speed / r0))
-    per_bogie, per_wheelset = len(gear.bogies), len(gear.wheelsets)
-    suspension = []
-    for car, car_body in enumerate(carbodies):
-        suspension += _suspension(p, car_body, bogies[car * per_bogie:(car + 1) * per_bogie],
-                                  wheelsets[car * per_wheelset:(car + 1) * per_wheelset], car_z,
-                                  car * per_bogie, car * per_wheelset)
+    suspension = _suspension(p, carbodies, bogies, wheelsets, wheelset_z)
     suspension += _inter_car(p, carbodies)
-    suspension += _described(p, dict(named), car_z)
+    suspension += _described(p, dict(named), wheelset_z)
     vehicle = VehicleModel(system, mbs, p, carbody, bogies, wheelsets, elements, suspension=suspension,
                            track=on_track if not builtin_contact else None, carbodies=carbodies,
                            bodies=named)
@@ -571,12 +591,13 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             raise ValueError("the pneumatic circuit and the flexible carbody run in the compiled kernel only (RK44)")
         for element in suspension:
             _connector(mbs, element, vehicle)
-    points = comfort_points(p, comfort_offset)
     if p.unit is None:
+        points = comfort_points(p, comfort_offset)
         vehicle.comfort_points, vehicle.comfort_bodies = points, [carbody] * len(points)
-    else:  # per car: car1_front, car1_centre, ..., car2_rear
-        vehicle.comfort_points = [(f"car{c + 1}_{name}", local) for c in range(p.cars) for name, local in points]
-        vehicle.comfort_bodies = [body for body in carbodies for _ in points]
+    else:  # per car, over its own bogies: car1_front, car1_centre, ..., car2_rear
+        vehicle.comfort_points = [(f"car{k + 1}_{name}", local) for k, c in enumerate(cars)
+                                  for name, local in comfort_points(c, comfort_offset)]
+        vehicle.comfort_bodies = [body for body in carbodies for _ in range(3)]
     if p.flexible is not None:  # the floor points move with the modes too (their accelerations, simulation.py)
         vehicle.comfort_shapes = p.flexible.shapes([local for _, local in vehicle.comfort_points])
     return vehicle
@@ -586,41 +607,55 @@ def body_names(p: VehicleParameters) -> list:
     """The rigid bodies' names in slot order, as the channels name them: ``carbody``, ``bogie1..n``,
     ``wheelset1..m``; in a unit ``car1_carbody .. carN_carbody``, then the bogies and wheelsets numbered
     front to back over the unit (so that wheelset{k}, air_spring{k}, primary{k}_left keep their patterns)."""
-    gear = p.running_gear
     carbodies = ["carbody"] if p.unit is None else [f"car{c + 1}_carbody" for c in range(p.cars)]
-    return (carbodies + [f"bogie{i + 1}" for i in range(p.cars * len(gear.bogies))]
-            + [f"wheelset{k + 1}" for k in range(p.cars * len(gear.wheelsets))])
+    return (carbodies + [f"bogie{i + 1}" for i in range(len(p.unit_bogies()))]
+            + [f"wheelset{k + 1}" for k in range(len(p.unit_wheelset_positions))])
 
 
 def design_positions(p: VehicleParameters, wheelset_z: list) -> dict:
-    """Each body's centre at the design position of a single car (name -> (x, y, z), m; x from the carbody's
-    centre of gravity); ``wheelset_z``: each wheelset's height at its static approach."""
-    gear = p.running_gear
-    positions = {"carbody": (0.0, 0.0, p.carbody_cg_height)}
-    for i, xb in enumerate(gear.bogies):
-        positions[f"bogie{i + 1}"] = (xb, 0.0, p.bogie_cg_height)
-    for k, x in enumerate(gear.wheelset_positions):
-        positions[f"wheelset{k + 1}"] = (x, 0.0, wheelset_z[k])
-    return positions
+    """Each body's centre at its design position (name -> (x, y, z), m; x from car 1's carbody's centre of
+    gravity), by the names of body_names; ``wheelset_z``: each wheelset's height at its static approach."""
+    cars = p.car_parameters
+    names = body_names(p)
+    centres = [(offset, 0.0, c.carbody_cg_height) for c, offset in zip(cars, p.car_offsets)]
+    centres += [(b.x, 0.0, cars[b.owner].bogie_cg_height) for b in p.unit_bogies()]
+    centres += [(x, 0.0, z) for x, z in zip(p.unit_wheelset_positions, wheelset_z)]
+    return dict(zip(names, centres))
 
 
 def _described(p: VehicleParameters, bodies: dict, wheelset_z: list) -> list:
     """The description's extra elements (VehicleParameters.elements), after the standard suspension: a linear
-    spring-damper (LINEAR), or a damper by ``_damper`` (LINEAR, TABLE_DAMPER, MAXWELL), along its joint axis.
-    The joint's axes are body 0's; each starts unloaded at the design position (its offset along the axis:
-    the markers' distance there)."""
+    spring-damper (LINEAR), or a damper by ``_damper`` (LINEAR, TABLE_DAMPER, MAXWELL), along its joint axis;
+    a rotational spring-damper (LINEAR, about joint axis 3, 4, 5); a table spring or bump stop (BUMP_STOP).
+    The joint's axes are body 0's; each starts unloaded at the design position (along an axis its offset: the
+    markers' distance there; about one none: the bodies are not rotated there).
+
+    BUMP_STOP tabulates d_a itself (no offset): body 0's point is moved along the joint's axis by the design
+    distance, so that both points lie at the same place along it at the design position and d_a is the change
+    of distance. Exact for a force along the axis: d_a - offset and d_a's rate are those of the given points,
+    and the lever arm changes along the force's line only (no moment)."""
     if not p.elements:
         return []
-    if p.unit is not None:  # the schema refuses it too
-        raise ValueError("vehicle.elements are built for one car only")
     positions = design_positions(p, wheelset_z)
     elements = []
     for d in p.elements:
         name0, name1 = d.bodies
         local0, local1 = (tuple(float(v) for v in point) for point in d.at)
-        length = (positions[name1][d.axis] + local1[d.axis]) - (positions[name0][d.axis] + local0[d.axis])
         body0, body1 = bodies[name0], bodies[name1]
-        if d.stiffness is not None:
+        if d.axis >= 3:  # about x, y, z: a pure couple K angle + D angular velocity (the points locate it only)
+            k6, c6 = np.zeros((6, 6)), np.zeros((6, 6))
+            k6[d.axis, d.axis], c6[d.axis, d.axis] = d.stiffness or 0.0, d.damping or 0.0
+            moment, rotation = ROTATION_PATTERNS
+            elements.append(Element(d.name, el.LINEAR, body0, body1, local0, local1, stiffness=k6, damping=c6,
+                                    rotation_channels=(moment, rotation) if d.stiffness else (moment,)))
+            continue
+        length = (positions[name1][d.axis] + local1[d.axis]) - (positions[name0][d.axis] + local0[d.axis])
+        if d.force_displacement is not None:
+            shifted = list(local0)
+            shifted[d.axis] += length
+            elements.append(Element(d.name, el.BUMP_STOP, body0, body1, tuple(shifted), local1, axis=d.axis,
+                                    table=d.table()))
+        elif d.stiffness is not None:
             k6, c6, offset = np.zeros((6, 6)), np.zeros((6, 6)), [0.0] * 6
             k6[d.axis, d.axis], c6[d.axis, d.axis], offset[d.axis] = d.stiffness, d.damping or 0.0, length
             elements.append(Element(d.name, el.LINEAR, body0, body1, local0, local1, stiffness=k6, damping=c6,
@@ -644,8 +679,10 @@ def _inter_car(p: VehicleParameters, carbodies: list) -> list:
     elements = []
     for k, (ahead, behind) in enumerate(zip(carbodies, carbodies[1:])):
         ends = (-half, 0.0, 0.0), (half, 0.0, 0.0)
-        elements.append(Element(f"coupler{k + 1}", el.BUMP_STOP, ahead, behind, *ends, axis=0, table=coupler.table(),
-                                damping=np.diag([coupler.damping, 0, 0, 0, 0, 0]) if coupler.damping else None))
+        if coupler is not None:  # (a Jacobs unit's cars are joined by their articulations instead, _suspension)
+            elements.append(Element(f"coupler{k + 1}", el.BUMP_STOP, ahead, behind, *ends, axis=0,
+                                    table=coupler.table(),
+                                    damping=np.diag([coupler.damping, 0, 0, 0, 0, 0]) if coupler.damping else None))
         if gangway is not None:
             elements.append(Element(f"gangway_damper{k + 1}", el.LINEAR, ahead, behind, *ends,
                                     damping=np.diag([0, gangway.lateral, 0, 0, 0, gangway.yaw])))

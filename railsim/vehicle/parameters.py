@@ -77,9 +77,12 @@ class BumpStop:
 class DescribedElement:
     """An extra suspension element from the description: between the bodies named ``bodies`` (body 0, body 1:
     assembly.body_names), at ``at`` (a point in each body's frame, from its centre of gravity, m), along joint
-    axis ``axis`` (0, 1, 2: x, y, z of body 0's frame). A linear ``stiffness`` (N/m) with its ``damping`` (N s/m);
-    or a damper: linear ``damping`` or a ``force_velocity`` table ((velocity m/s, force N) rows), in series with
-    ``series`` (N/m; None: rigid ends). It starts unloaded at the design position."""
+    axis ``axis`` (0, 1, 2: x, y, z of body 0's frame; 3, 4, 5: roll, pitch, yaw about them). A linear
+    ``stiffness`` (N/m; about an axis N m/rad) with its ``damping`` (N s/m; N m s/rad); or a damper: linear
+    ``damping`` or a ``force_velocity`` table ((velocity m/s, force N) rows), in series with ``series`` (N/m;
+    None: rigid ends); or, along x, y or z, a spring of ``force_displacement`` ((deflection m, force N) rows
+    from (0, 0), alike both ways) beyond +-``clearance`` (m; 0: a nonlinear spring, else a bump stop). It
+    starts unloaded at the design position."""
 
     name: str
     bodies: tuple
@@ -89,6 +92,29 @@ class DescribedElement:
     damping: float | None = None
     force_velocity: np.ndarray | None = None
     series: float | None = None
+    force_displacement: tuple | None = None
+    clearance: float = 0.0
+
+    def table(self) -> np.ndarray:
+        """(|d|, force) points of elements.BUMP_STOP's law (force against |d|, the sign of d): zero up to the
+        clearance, the force_displacement table beyond it, its last slope continued to ELEMENT_REACH (so that
+        the law is the table's, and the kernel's "bump stop beyond its table" check never fires: at 1 m it
+        calls the state blown up first)."""
+        assert self.force_displacement is not None
+        xs = [self.clearance + d for d, _ in self.force_displacement]
+        fs = [f for _, f in self.force_displacement]
+        if self.clearance > 0:
+            xs, fs = [0.0, *xs], [0.0, *fs]
+        slope = (fs[-1] - fs[-2]) / (xs[-1] - xs[-2])
+        fs.append(fs[-1] + slope * (ELEMENT_REACH - xs[-1]))
+        xs.append(ELEMENT_REACH)
+        return np.column_stack([np.asarray(xs, dtype=float), np.asarray(fs, dtype=float)])
+
+
+# m: a described table spring's or bump stop's table is continued to this deflection, the bound beyond which the
+# vehicle kernel calls a bump stop's deflection a blown-up state (kernel._check); the schema keeps the given
+# points within 0.7 m (0.5 m of table beyond a clearance of at most 0.2 m)
+ELEMENT_REACH = 1.0
 
 
 COUPLER_REACH = 0.5  # m: a coupler's table is continued to this travel (the kernel's stop check is for bump stops)
@@ -128,14 +154,47 @@ class GangwayDamper:
 
 
 @dataclass(frozen=True)
-class UnitParameters:
-    """A unit of ``cars`` identical cars in a row, car 1 in front, their carbody centres ``spacing`` (m)
-    apart, with a coupler (and gangway dampers, or None) between each two."""
+class Articulation:
+    """The joint of a Jacobs (articulated) bogie between the two carbodies resting on it, at the bogie's
+    centre and ``height`` (m above the rail): ``stiffness`` along x, y, z (N/m) and about x (roll, N m/rad;
+    pitch and yaw are free), ``damping`` along x, y, z (N s/m) and about x, y, z (N m s/rad)."""
 
-    cars: int
+    stiffness: tuple  # kx, ky, kz, k_roll
+    damping: tuple  # cx, cy, cz, c_roll, c_pitch, c_yaw
+    height: float
+
+
+@dataclass(frozen=True)
+class UnitBogie:
+    """One bogie of a unit: its centre's ``x`` from car 1's carbody centre (m), its axles' x from its
+    centre, and the cars resting on it (``cars``: one, or two for a Jacobs bogie, front car first). Its
+    frame, wheelsets and primary suspension are ``kind`` (the front car's layout's, or that car's own), its
+    secondary suspension ``owner``'s (the front car's); its secondary springs carry every car resting on
+    it (a Jacobs bogie's rear car through the articulation)."""
+
+    x: float
+    axles: tuple
+    cars: tuple  # car indices, front to back
+    local_x: tuple  # the bogie centre's x in each of those cars' frames
+    kind: BogieKind  # its frame, wheelsets and primary suspension
+
+    @property
+    def owner(self) -> int:
+        return self.cars[0]
+
+
+@dataclass(frozen=True)
+class UnitParameters:
+    """A unit of cars in a row, car 1 in front (``cars``: each car's parameters, without a unit; identical
+    cars repeat one), their carbody centres ``spacing`` (m) apart, with a coupler (and gangway dampers, or
+    None) between each two; or, with an ``articulation``, neighbouring cars resting on a shared (Jacobs)
+    bogie instead of a coupler: car k's rearmost bogie is car k + 1's frontmost."""
+
+    cars: tuple
     spacing: float
-    coupler: Coupler
+    coupler: Coupler | None
     gangway_damper: GangwayDamper | None = None
+    articulation: Articulation | None = None
 
 
 def beam_shares(supports, load_at: float = 0.0) -> tuple:
@@ -154,12 +213,24 @@ def beam_shares(supports, load_at: float = 0.0) -> tuple:
 
 
 @dataclass(frozen=True)
+class BogieKind:
+    """A bogie's own parts, where they differ from the car's: its frame, its wheelsets, and its primary
+    suspension's stiffness and damping per axlebox along x, y, z (N/m, N s/m)."""
+
+    frame: Body
+    wheelset: Body
+    primary_stiffness: tuple
+    primary_damping: tuple
+
+
+@dataclass(frozen=True)
 class CarLayout:
     """The car's running gear: the bogie centres' x from the carbody's centre of gravity (m, + forward)
     and, per bogie, its axles' x from the bogie centre (m), each front to back."""
 
     bogies: tuple  # x of each bogie centre, front to back
     axles: tuple  # per bogie: the x of its axles from its centre, front to back
+    kinds: tuple = ()  # per bogie: its BogieKind, or None for the car's bogie (empty: every bogie the car's)
 
     @classmethod
     def two_bogies(cls, semi_bogie_distance: float, semi_wheelbase: float) -> CarLayout:
@@ -210,13 +281,18 @@ class VehicleParameters:
     traction_link: float = 0.0
     bump_stop: BumpStop | None = None
     layout: CarLayout | None = None  # None: CarLayout.two_bogies(semi_bogie_distance, semi_wheelbase)
-    unit: UnitParameters | None = None  # several identical cars coupled in a row; None: one car
-    elements: tuple = ()  # DescribedElement per extra element of the description (one car)
+    unit: UnitParameters | None = None  # several cars in a row (coupled, or on Jacobs bogies); None: one car
+    elements: tuple = ()  # DescribedElement per extra element of the description (of the car or unit)
+
+    @property
+    def car_parameters(self) -> tuple:
+        """Each car's parameters, front to back (one car: itself; a unit: UnitParameters.cars)."""
+        return self.unit.cars if self.unit is not None else (self,)
 
     @property
     def cars(self) -> int:
         """The number of cars (1 without a unit)."""
-        return self.unit.cars if self.unit is not None else 1
+        return len(self.car_parameters)
 
     @property
     def car_offsets(self) -> tuple:
@@ -224,19 +300,64 @@ class VehicleParameters:
         spacing = self.unit.spacing if self.unit is not None else 0.0
         return tuple(-car * spacing for car in range(self.cars))
 
+    def unit_bogies(self) -> tuple:
+        """UnitBogie per bogie of the unit, front to back: each car's layout in turn, a Jacobs unit's
+        neighbouring cars sharing one (car k's rearmost is car k + 1's frontmost: the schema checks that
+        they coincide)."""
+        shared = self.unit is not None and self.unit.articulation is not None
+        bogies: list[UnitBogie] = []
+        for car, (cp, offset) in enumerate(zip(self.car_parameters, self.car_offsets)):
+            gear = cp.running_gear
+            for i, (xb, axles) in enumerate(zip(gear.bogies, gear.axles)):
+                if shared and car > 0 and i == 0:
+                    ahead = bogies[-1]
+                    bogies[-1] = UnitBogie(ahead.x, ahead.axles, ahead.cars + (car,), ahead.local_x + (xb,), ahead.kind)
+                else:
+                    bogies.append(UnitBogie(offset + xb, tuple(axles), (car,), (xb,), cp.bogie_kind(i)))
+        return tuple(bogies)
+
+    def bogie_kind(self, bogie: int) -> BogieKind:
+        """This car's bogie ``bogie`` (front to back): its layout's own kind, or the car's bogie."""
+        kinds = self.running_gear.kinds
+        if kinds and kinds[bogie] is not None:
+            return kinds[bogie]
+        return BogieKind(self.bogie, self.wheelset, tuple(self.primary_stiffness), tuple(self.primary_damping))
+
     @property
     def unit_wheelset_positions(self) -> tuple:
         """x of every wheelset of the unit from car 1's centre, front to back (m)."""
-        return tuple(x + offset for offset in self.car_offsets for x in self.running_gear.wheelset_positions)
+        return tuple(bogie.x + dx for bogie in self.unit_bogies() for dx in bogie.axles)
 
     @property
     def unit_weight(self) -> float:
-        """The weight of all the cars (N)."""
-        return self.cars * self.weight
+        """The weight of all the cars (N; a Jacobs bogie counted once)."""
+        if self.unit is None:
+            return self.weight
+        cars = self.car_parameters
+        masses = [cp.carbody.mass for cp in cars]
+        masses += [b.kind.frame.mass + len(b.axles) * b.kind.wheelset.mass for b in self.unit_bogies()]
+        return GRAVITY * sum(masses)
 
-    def unit_wheel_loads(self) -> tuple:
-        """Q0 per wheel of each wheelset of the unit (N), front to back."""
-        return self.static_wheel_loads() * self.cars
+    def resting_shares(self, car: int) -> tuple:
+        """(bogie index over the unit, weight N) of each bogie carbody ``car`` rests on: its weight, at its centre of
+        gravity (x = 0), shared by beam_shares over those bogies' centres (equal secondary springs under a rigid
+        carbody)."""
+        bogies = self.unit_bogies()
+        resting = [b for b, bogie in enumerate(bogies) if car in bogie.cars]
+        supports = [bogies[b].local_x[bogies[b].cars.index(car)] for b in resting]
+        return tuple(zip(resting, beam_shares(supports)))
+
+    def bogie_loads(self) -> tuple:
+        """(N, kg) per bogie of the unit, front to back: the carbodies' weight on it and the carbody mass it
+        carries (resting_shares of every car resting on it)."""
+        count = len(self.unit_bogies())
+        weights, masses = [0.0] * count, [0.0] * count
+        for car, cp in enumerate(self.car_parameters):
+            weight = cp.carbody.mass * GRAVITY
+            for b, share in self.resting_shares(car):
+                weights[b] += weight * share
+                masses[b] += cp.carbody.mass * share
+        return tuple(zip(weights, masses))
 
     @property
     def running_gear(self) -> CarLayout:
@@ -247,39 +368,46 @@ class VehicleParameters:
 
     @property
     def weight(self) -> float:
+        """One car's weight (N; a unit: unit_weight)."""
         gear = self.running_gear
-        return GRAVITY * (self.carbody.mass + len(gear.bogies) * self.bogie.mass
-                          + len(gear.wheelsets) * self.wheelset.mass)
+        if not gear.kinds:
+            return GRAVITY * (self.carbody.mass + len(gear.bogies) * self.bogie.mass
+                              + len(gear.wheelsets) * self.wheelset.mass)
+        kinds = [self.bogie_kind(i) for i in range(len(gear.bogies))]
+        return GRAVITY * (self.carbody.mass + sum(k.frame.mass + len(axles) * k.wheelset.mass
+                                                  for k, axles in zip(kinds, gear.axles)))
 
-    # The static shares. The carbody's weight, at its centre of gravity (x = 0), goes to the bogies by
-    # beam_shares (equal secondary springs under a rigid carbody), each bogie's load (its carbody share
-    # and its own weight, at its centre) to its axles likewise (equal primary springs). They balance
+    # The static shares. Each carbody's weight, at its centre of gravity (x = 0), goes to the bogies it
+    # rests on by beam_shares (equal secondary springs under a rigid carbody), each bogie's load (its
+    # carbodies' shares and its own weight, at its centre) to its axles likewise (equal primary springs). They balance
     # forces and moments of every body at the design geometry, so the car starts settled with every
     # spring preloaded by its share. (The wheel loads are summed in kg and multiplied by g last: for
     # the default car that is bit for bit the weight / 8 it always was.)
 
     def carbody_shares(self) -> tuple:
-        """The carbody's weight on each bogie (N), front to back."""
-        weight = self.carbody.mass * GRAVITY
-        return tuple(weight * share for share in beam_shares(self.running_gear.bogies))
+        """The carbodies' weight on each bogie of the unit (N), front to back (one car: its bogies)."""
+        return tuple(weight for weight, _ in self.bogie_loads())
 
     def primary_loads(self) -> tuple:
-        """The static load of each primary spring (N, per axlebox), per wheelset front to back."""
-        gear = self.running_gear
+        """The static load of each primary spring (N, per axlebox), per wheelset of the unit front to back."""
         loads: list[float] = []
-        for carbody_share, axles in zip(self.carbody_shares(), gear.axles):
-            bogie_load = carbody_share + self.bogie.mass * GRAVITY
-            loads.extend(bogie_load * share / 2 for share in beam_shares(axles))
+        for (carbody_share, _), bogie in zip(self.bogie_loads(), self.unit_bogies()):
+            bogie_load = carbody_share + bogie.kind.frame.mass * GRAVITY
+            loads.extend(bogie_load * share / 2 for share in beam_shares(bogie.axles))
         return tuple(loads)
 
     def static_wheel_loads(self) -> tuple:
-        """Q0 per wheel of each wheelset (N), front to back (both wheels of a wheelset alike)."""
-        gear = self.running_gear
+        """Q0 per wheel of each wheelset of the unit (N), front to back (both wheels of a wheelset alike)."""
         loads: list[float] = []
-        for carbody_share, axles in zip(beam_shares(gear.bogies), gear.axles):
-            bogie_mass = self.carbody.mass * carbody_share + self.bogie.mass
-            loads.extend(GRAVITY * (bogie_mass * share + self.wheelset.mass) / 2 for share in beam_shares(axles))
+        for (_, carbody_mass), bogie in zip(self.bogie_loads(), self.unit_bogies()):
+            bogie_mass = carbody_mass + bogie.kind.frame.mass
+            loads.extend(GRAVITY * (bogie_mass * share + bogie.kind.wheelset.mass) / 2
+                         for share in beam_shares(bogie.axles))
         return tuple(loads)
+
+    def unit_wheel_loads(self) -> tuple:
+        """Q0 per wheel of each wheelset of the unit (N), front to back (static_wheel_loads)."""
+        return self.static_wheel_loads()
 
     def static_wheel_load(self) -> float:
         """The largest Q0 per wheel (N): the fastest contact modes, the step limit (vehicle/stepping.py)."""
