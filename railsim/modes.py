@@ -48,6 +48,7 @@ class LinearSystem:
     labels: list  # per ODE2 coordinate: (body name, dof index)
     residual: float  # largest |F| at the linearisation point, N (static equilibrium: ~0)
     flex_kinds: list | None = None  # a flexible carbody: which flexible mode each modal coordinate is
+    flex_cars: list | None = None  # in a unit: whose carbody each modal coordinate is ("car2")
     # the car's bogies front to back, each (bogie name, its wheelsets' names); None: the two-bogie car's
     bogie_groups: list | None = None
     # the carbodies' names, front to back; None: the one car's "carbody" (a unit: car1_carbody, car2_carbody, ...)
@@ -249,7 +250,8 @@ def vehicle_name(mode: Mode, system: LinearSystem) -> str:
 
         names = system.flex_kinds
         dof = max(elastic, key=lambda k: elastic[k])
-        return f"carbody {KIND_NAMES[names[dof]] if names is not None else dof}".replace("_", " ")
+        owner = f"{system.flex_cars[dof]} " if system.flex_cars else ""
+        return f"{owner}carbody {KIND_NAMES[names[dof]] if names is not None else dof}".replace("_", " ")
     bogie_groups = system.bogie_groups or [("bogie1", ("wheelset1", "wheelset2")),
                                            ("bogie2", ("wheelset3", "wheelset4"))]
     carbodies = system.carbodies or ["carbody"]
@@ -388,8 +390,13 @@ def vehicle_modes(spec, speed: float, how: Linearisation = Linearisation(), max_
     model.mbs.Assemble()
     system = linearise(model.mbs, vehicle_labels(model), [e.invalidate for e in model.elements],
                        first_order=model.compiled.first_order_coordinates() if model.compiled is not None else ())
-    if model.parameters.flexible is not None:  # which flexible mode each modal coordinate is
-        system.flex_kinds = [mode.kind for mode in model.parameters.flexible.modes]
+    from railsim.vehicle.assembly import flexible_cars
+
+    flexible = flexible_cars(model.parameters)
+    if flexible:  # which flexible mode each modal coordinate is, and whose (a unit's cars' modes, car after car)
+        system.flex_kinds = [mode.kind for _, carbody, _ in flexible for mode in carbody.modes]
+        if model.parameters.unit is not None:
+            system.flex_cars = [f"car{car + 1}" for car, carbody, _ in flexible for _ in carbody.modes]
     system.bogie_groups = bogie_groups(model)
     if model.parameters.unit is not None:
         system.carbodies = [name for name, _ in model.bodies[:model.parameters.cars]]

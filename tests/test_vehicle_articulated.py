@@ -243,3 +243,18 @@ def test_described_elements_join_the_bodies_of_a_unit(write):
     for name, value in start_accelerations(model).items():
         if not name.startswith("wheelset"):
             assert np.max(np.abs(value)) < 1e-9, name
+
+
+def test_flexible_carbodies_on_jacobs_bogies_are_refused(write, capsys):
+    # the articulation pushes the front carbody's end down where, as body 0 of the joint, it does not bend: refused
+    path = write("flexible.yaml", f"""
+        vehicle:
+          extends: {ARTICULATED}#vehicle
+          carbody:
+            flexible: {{length: 19 m, vertical_bending: {{frequency: 10 Hz, damping_ratio: 0.02}},
+                       lateral_bending: {{frequency: 14 Hz, damping_ratio: 0.02}},
+                       torsion: {{frequency: 12 Hz, damping_ratio: 0.02}}}}
+        """)
+    assert main(["validate", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "vehicle: " in err and "not on Jacobs bogies" in err, err

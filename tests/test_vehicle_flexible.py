@@ -92,3 +92,45 @@ def test_flexible_modes_at_their_frequencies_and_named(spec):
         assert len(matches) == 1, (name, [m.name for m in found])
         assert matches[0].frequency_hz == pytest.approx(given, rel=0.03), name
         assert matches[0].damping_ratio >= 0.02 - 1e-3  # its own structural damping at least
+
+
+@pytest.fixture(scope="module")
+def unit_spec():
+    (variant,) = load_variants(ROOT / "vehicles" / "irico_dmu_two_car_flexible.yaml")
+    return variant.spec.vehicle
+
+
+def test_a_unit_s_flexible_carbodies_share_one_modal_node_car_by_car(unit_spec):
+    # two coupled cars, each with the single car's three modes: one modal node of 6 coordinates, car 1's first;
+    # every point moves with its own carbody's modes only, and each car sags as the single car does
+    params, model = _model(unit_spec)
+    single_params, single = _model(load_variants(ROOT / "vehicles" / "irico_dmu_flexible.yaml")[0].spec.vehicle)
+    k, one = model.compiled, single.compiled
+    flex, count = int(k.scalars[vk.FLEX_INDEX]), int(k.scalars[vk.FLEX_MODES])
+    assert count == 2 * single_params.flexible.count == 6
+    shapes = k.directory.get(vk.FLEX_SHAPES).reshape(-1, count, fx.SHAPE_SIZE)
+    car_of = {id(body): car for car, body in enumerate(model.carbodies)}
+    for element in model.suspension:
+        if element.flex_point >= 0:
+            own = 3 * car_of[id(element.body1)]
+            others = np.delete(shapes[element.flex_point], np.s_[own:own + 3], axis=0)
+            assert np.max(np.abs(shapes[element.flex_point, own:own + 3])) > 0 and not np.any(others)
+    # the couplers and gangway dampers act on the rigid bodies (their points lie beyond the carbodies' ends)
+    assert all(e.flex_point < 0 for e in model.suspension if e.name.startswith(("coupler", "gangway")))
+    start = k.state()[0][flex:flex + count]
+    alone = one.state()[0][int(one.scalars[vk.FLEX_INDEX]):][:3]
+    assert start[:3] == pytest.approx(alone, rel=1e-12) and start[3:] == pytest.approx(alone, rel=1e-12)
+    k.prepare(0.0, 1 / 1200, 0.005, 240, 1e9, 1e9, 1e12)
+    assert model.mbs.SolveDynamic(solver_settings(0.2, 240, 0.005), solverType=exu.DynamicSolverType.RK44)
+    now = k.state()[0][flex:flex + count]
+    # the single car's bound (test_the_flexible_car_starts_settled)
+    assert np.max(np.abs(now - start)) < 1e-3 * np.max(np.abs(start))
+
+
+def test_a_unit_s_flexible_modes_are_named_per_car(unit_spec):
+    found, _, _ = modes.vehicle_modes(unit_spec, 120 / 3.6, max_frequency=20.0)
+    given = unit_spec.carbody.flexible.vertical_bending.frequency
+    for car in ("car1", "car2"):
+        matches = [m for m in found if m.name == f"{car} carbody vertical bending"]
+        # the couplers act along x and the gangway dampers laterally: each car bends as the single car (9.99 Hz)
+        assert len(matches) == 1 and matches[0].frequency_hz == pytest.approx(given, rel=0.03), car

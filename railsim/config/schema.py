@@ -1152,8 +1152,9 @@ class VehicleInput(Strict):
             seen.add(element.name)
             for body in element.between:
                 if body not in bodies:
-                    raise ValueError(f"{where}: between: no body {body} on this {'unit' if len(carbodies) > 1 else 'car'}"
-                                     f" (its bodies: {', '.join(carbodies)}, bogie1..{bogies}, wheelset1..{wheelsets})")
+                    whole = "unit" if len(carbodies) > 1 else "car"
+                    raise ValueError(f"{where}: between: no body {body} on this {whole} (its bodies: "
+                                     f"{', '.join(carbodies)}, bogie1..{bogies}, wheelset1..{wheelsets})")
             if element.between[0].startswith("wheelset"):
                 raise ValueError(f"{where}: between: body 0 gives the joint's axes; put the wheelset second")
             if element.between[1].startswith("wheelset") and (element.at[1][0] != 0 or element.at[1][2] != 0):
@@ -1213,8 +1214,11 @@ class VehicleInput(Strict):
         cars, spacing = self.car_specs(), self.unit.car_spacing
         diameter = 2 * self.geometry.wheel_radius
         for k, car in enumerate(cars):
-            if car.carbody.flexible is not None or car.secondary.circuit is not None:
-                raise ValueError("unit: a flexible carbody or a pneumatic circuit is built for one car only")
+            if car.secondary.circuit is not None:
+                raise ValueError("unit: a pneumatic circuit is built for one car only")
+            if car.carbody.flexible is not None and self.unit.articulation is not None:
+                raise ValueError("unit: a flexible carbody is built for coupled cars, not on Jacobs bogies (the "
+                                 "articulation would load the front carbody's end where it does not bend)")
             if k and (car.geometry.wheel_radius != self.geometry.wheel_radius or car.contact != self.contact):
                 raise ValueError(f"unit.cars.{k}: car {k + 1}'s wheels (geometry.wheel_radius, contact) differ from "
                                  "car 1's: the unit runs on one wheel-rail contact")

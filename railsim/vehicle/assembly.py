@@ -29,6 +29,7 @@ from railsim.airspring.connector import AirSpringConnector
 from railsim.channels import ROTATION_PATTERNS
 from railsim.track.model import TrackLumped
 from railsim.vehicle import elements as el
+from railsim.vehicle import flexible as fx
 from railsim.vehicle.compiled import CompiledForces
 from railsim.vehicle.parameters import GRAVITY, Body, VehicleParameters
 from railsim.wheelrail.elastic import ContactModel
@@ -104,6 +105,9 @@ class Element:
     # the joint channels it records beyond force and displacement (channels.ROTATION_PATTERNS: a described
     # rotational element's moment, and its rotation where it has a stiffness, the kernel computing the angles then)
     rotation_channels: tuple = ()
+    # on a flexible carbody (body 1), its point moves with the modes; False: with the rigid body (the couplers
+    # and gangway dampers, whose points lie at the coupler heads beyond the carbody's ends)
+    bends: bool = True
 
 
 def _add_body(mbs, body: Body, position, velocity, angular_velocity, explicit: bool, gravity: bool = True):
@@ -568,7 +572,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
         nodes = [body["node"] for body in rigid]
         track_slots = list(range(len(nodes), len(nodes) + len(track_nodes))) if track_nodes else None
         flexible = None
-        if p.flexible is not None:
+        if flexible_cars(p):
             modal = _flexible_carbody(mbs, p, vehicle, suspension)
             flexible = (len(nodes) + len(track_nodes), modal)
             assert vehicle.flex_node is not None
@@ -587,7 +591,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
         if compiled_contact:
             elements.append(vehicle.compiled)
     else:
-        if p.circuit is not None or p.flexible is not None:
+        if p.circuit is not None or flexible_cars(p):
             raise ValueError("the pneumatic circuit and the flexible carbody run in the compiled kernel only (RK44)")
         for element in suspension:
             _connector(mbs, element, vehicle)
@@ -598,8 +602,10 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
         vehicle.comfort_points = [(f"car{k + 1}_{name}", local) for k, c in enumerate(cars)
                                   for name, local in comfort_points(c, comfort_offset)]
         vehicle.comfort_bodies = [body for body in carbodies for _ in range(3)]
-    if p.flexible is not None:  # the floor points move with the modes too (their accelerations, simulation.py)
-        vehicle.comfort_shapes = p.flexible.shapes([local for _, local in vehicle.comfort_points])
+    if flexible_cars(p):  # the floor points move with the modes too (their accelerations, simulation.py)
+        car_of = {id(body): car for car, body in enumerate(carbodies)}
+        vehicle.comfort_shapes = modal_shapes(p, [(car_of[id(body)], local) for body, (_, local)
+                                                  in zip(vehicle.comfort_bodies, vehicle.comfort_points)])
     return vehicle
 
 
@@ -681,10 +687,10 @@ def _inter_car(p: VehicleParameters, carbodies: list) -> list:
         ends = (-half, 0.0, 0.0), (half, 0.0, 0.0)
         if coupler is not None:  # (a Jacobs unit's cars are joined by their articulations instead, _suspension)
             elements.append(Element(f"coupler{k + 1}", el.BUMP_STOP, ahead, behind, *ends, axis=0,
-                                    table=coupler.table(),
+                                    table=coupler.table(), bends=False,
                                     damping=np.diag([coupler.damping, 0, 0, 0, 0, 0]) if coupler.damping else None))
         if gangway is not None:
-            elements.append(Element(f"gangway_damper{k + 1}", el.LINEAR, ahead, behind, *ends,
+            elements.append(Element(f"gangway_damper{k + 1}", el.LINEAR, ahead, behind, *ends, bends=False,
                                     damping=np.diag([0, gangway.lateral, 0, 0, 0, gangway.yaw])))
     return elements
 
@@ -698,21 +704,47 @@ def comfort_points(p: VehicleParameters, comfort_offset: float) -> list:
             ("rear", (bogies[-1], comfort_offset, FLOOR_HEIGHT - p.carbody_cg_height))]
 
 
+def flexible_cars(p: VehicleParameters) -> list:
+    """(car index, its FlexibleCarbody, its first modal coordinate) of every car with a flexible carbody, front to
+    back: their modes make one modal node, car after car."""
+    out, first = [], 0
+    for car, c in enumerate(p.car_parameters):
+        if c.flexible is not None:
+            out.append((car, c.flexible, first))
+            first += c.flexible.count
+    return out
+
+
+def modal_shapes(p: VehicleParameters, points: list) -> np.ndarray:
+    """(n_points, modes of the unit, SHAPE_SIZE) shapes of (car index, local point) pairs: a point's own carbody's
+    modes in its block (flexible_cars), zero in the others' (and for a rigid carbody's points)."""
+    cars = flexible_cars(p)
+    total = sum(carbody.count for _, carbody, _ in cars)
+    shapes = np.zeros((len(points), total, fx.SHAPE_SIZE))
+    for car, carbody, first in cars:
+        rows = [k for k, (c, _) in enumerate(points) if c == car]
+        if rows:
+            shapes[rows, first:first + carbody.count] = carbody.shapes([points[k][1] for k in rows])
+    return shapes
+
+
 def _flexible_carbody(mbs, p: VehicleParameters, vehicle: VehicleModel, suspension: list) -> np.ndarray:
-    """The carbody's modal node (vehicle/flexible.py: its modal mass, stiffness and damping in an
-    ObjectGenericODE2, started at the static deflection under the secondary springs' loads), the
-    FLEX_POINT of every element attached to the carbody, and the mode shapes at those points."""
+    """The flexible carbodies' modal node (vehicle/flexible.py: their modal masses, stiffnesses and dampings, car
+    after car, in an ObjectGenericODE2, started at the static deflection under the secondary springs' loads), the
+    FLEX_POINT of every element attached to a flexible carbody (as body 1), and the mode shapes at those points
+    (modal_shapes: each point moves with its own carbody's modes only)."""
+    cars = flexible_cars(p)
+    flexible_bodies = {id(vehicle.carbodies[car]): car for car, _, _ in cars}
     points: list[tuple] = []
     loads: list[tuple] = []
     for element in suspension:
-        if element.body1 is vehicle.carbody:
+        if id(element.body1) in flexible_bodies and element.bends:
             element.flex_point = len(points)
-            points.append(element.local1)
+            points.append((flexible_bodies[id(element.body1)], element.local1))
             loads.append((0.0, 0.0, element.load))  # on the carbody, body axes: the secondary springs' shares
-    carbody = p.flexible
-    assert carbody is not None
-    shapes = carbody.shapes(points)
-    static = carbody.static_coordinates(shapes, np.array(loads))
+    shapes = modal_shapes(p, points)
+    static = np.concatenate([carbody.static_coordinates(shapes[:, first:first + carbody.count], np.array(loads))
+                             for _, carbody, first in cars])
     # the attachment points are where they are designed to be on the body as it sags under its loads:
     # their undeformed positions lie the static elastic displacement away, so that every spring starts at
     # its design length (the air springs levelled) and the static deflection is the equilibrium
@@ -720,12 +752,20 @@ def _flexible_carbody(mbs, p: VehicleParameters, vehicle: VehicleModel, suspensi
         if element.flex_point >= 0:
             sag = shapes[element.flex_point, :, :3].T @ static
             element.local1 = tuple(np.asarray(element.local1, dtype=float) - sag)
-    count = carbody.count
+    count = len(static)
     vehicle.flex_node = mbs.AddNode(ii.NodeGenericODE2(referenceCoordinates=[0.0] * count,
                                                        initialCoordinates=list(static),
                                                        initialCoordinates_t=[0.0] * count,
                                                        numberOfODE2Coordinates=count))
-    mbs.AddObject(ii.ObjectGenericODE2(nodeNumbers=[vehicle.flex_node], massMatrix=carbody.mass_matrix(),
-                                       stiffnessMatrix=carbody.stiffness_matrix(),
-                                       dampingMatrix=carbody.damping_matrix()))
+
+    def block(matrix):  # the cars' modal matrices on the diagonal (they share no mode)
+        out = np.zeros((count, count))
+        for _, carbody, first in cars:
+            out[first:first + carbody.count, first:first + carbody.count] = matrix(carbody)
+        return out
+
+    mbs.AddObject(ii.ObjectGenericODE2(nodeNumbers=[vehicle.flex_node],
+                                       massMatrix=block(lambda c: c.mass_matrix()),
+                                       stiffnessMatrix=block(lambda c: c.stiffness_matrix()),
+                                       dampingMatrix=block(lambda c: c.damping_matrix())))
     return shapes
