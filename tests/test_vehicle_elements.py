@@ -85,6 +85,57 @@ def test_a_described_damper_is_the_same_force_compiled_readable_and_by_hand(fra5
             "extra_table_damper_force_y_n"} <= set(model_channels(fast))
 
 
+INCLINED = """
+    - name: inclined_lateral_damper               # from the bogie's side up to the carbody, 30 degrees off lateral
+      between: [bogie1, carbody]
+      at: [[0.3 m, 0.8 m, 0.2 m], [9.8 m, 0.2 m, -0.6 m]]
+      direction: [0, 0.866, 0.5]
+      damping: 20 kN*s/m
+    - name: inclined_spring                       # a spring along a vector in x and z
+      between: [bogie2, carbody]
+      at: [[0 m, -0.5 m, 0.3 m], [-9.5 m, -0.5 m, -0.6 m]]
+      direction: [1, 0, 1]
+      stiffness: 200 kN/m
+    - name: inclined_bump_stop
+      between: [bogie2, carbody]
+      at: [[0 m, 0.5 m, 0.3 m], [-9.5 m, 0.5 m, -0.6 m]]
+      direction: [0, 1, 0.2]
+      bump_stop: {clearance: 2 mm, force_displacement: {displacement: [0 mm, 10 mm], force: [0 kN, 20 kN]}}
+"""
+
+
+def test_inclined_elements_act_along_their_direction(fra5, write):
+    """direction: [a, b, c]: both markers' frames turn the joint's x onto the vector (body 0's frame): the force
+    is along it, the same compiled and readable, and by hand c (v1 - v0) . u for the damper."""
+    spec = vehicle(described(write, INCLINED))
+    params = build.vehicle_parameters(spec)
+    fast, a, _, _, others_a = _run(fra5, True, params=params)
+    slow, b, _, _, others_b = _run(fra5, False, params=params)
+    assert np.max(np.abs(a - b)) < 1e-9  # the same motion to round-off, 1 s over FRA 5 track
+    element = {e.name: e for e in slow.suspension}["inclined_lateral_damper"]
+    u = np.array([0, 0.866, 0.5]) / np.linalg.norm([0, 0.866, 0.5])
+    assert element.rotation0[:, 0] == pytest.approx(u) and element.axis == 0
+    for name in ("inclined_lateral_damper", "inclined_spring", "inclined_bump_stop"):
+        assert others_a[name] == pytest.approx(others_b[name], rel=1e-6, abs=1e-6), name
+        assert others_a[name][1:] == pytest.approx([0, 0], abs=1e-9), name  # along the element's own x only
+    assert abs(others_a["inclined_lateral_damper"][0]) > 1.0  # it works
+    # by hand on the readable path: c times the points' relative velocity along u, in body 0's frame
+    mbs = slow.mbs
+    v = []
+    for body, local in ((element.body0, element.local0), (element.body1, element.local1)):
+        rotation = np.asarray(mbs.GetNodeOutput(body["node"], exu.OutputVariableType.RotationMatrix)).reshape(3, 3)
+        velocity = np.asarray(mbs.GetNodeOutput(body["node"], exu.OutputVariableType.Velocity))
+        omega = np.asarray(mbs.GetNodeOutput(body["node"], exu.OutputVariableType.AngularVelocity))
+        v.append((rotation, velocity + np.cross(omega, rotation @ np.asarray(local))))
+    (r0, v0), (_, v1) = v
+    assert others_b["inclined_lateral_damper"][0] == pytest.approx(20e3 * u @ (r0.T @ (v1 - v0)), rel=1e-9)
+    # the spring starts unloaded: its offset is its points' distance along its direction at the design position,
+    # by hand (bogie 2's centre 0.6 m and the carbody's 1.75 m over the rail: the points at 0.9 m and 1.15 m, both
+    # at x = -9.5 m): 0.25 m along z, 0.25 / sqrt(2) along (1, 0, 1) / sqrt(2)
+    spring = {e.name: e for e in fast.suspension}["inclined_spring"]
+    assert spring.offset[0] == pytest.approx(0.25 / np.sqrt(2), abs=1e-12)
+
+
 def _bounce(path):
     found, _, _ = vehicle_modes(vehicle(path), 120 / 3.6)
     return next(m for m in found if m.name == "carbody bounce")
@@ -228,6 +279,10 @@ BAD = [
     - {name: bogie2_yaw_damper_left, between: [bogie2, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: x,
        damping: 1 kN*s/m}
 """, "vehicle.elements", "the name bogie2_yaw_damper_left is the car's standard"),
+    ("""
+    - {name: nowhere, between: [bogie2, carbody], at: [[0, 0, 0], [0, 0, 0]], direction: [0, 0, 0],
+       damping: 1 kN*s/m}
+""", "vehicle.elements.0", "or a vector [a, b, c] in body 0's frame (not zero)"),
 ]
 
 

@@ -181,11 +181,13 @@ def _bogie_kind(car: VehicleInput, bogie) -> BogieKind | None:
 def _element(spec) -> DescribedElement:
     table = np.array(spec.force_velocity.table(), dtype=float) if spec.force_velocity is not None else None
     spring = spec.bump_stop.force_displacement if spec.bump_stop is not None else spec.force_displacement
+    inclined = isinstance(spec.direction, list)
+    orientation = tuple(np.asarray(spec.direction, dtype=float) / np.linalg.norm(spec.direction)) if inclined else None
     return DescribedElement(spec.name, tuple(spec.between), tuple(tuple(point) for point in spec.at),
-                            (*ELEMENT_AXES, *ELEMENT_ROTATIONS).index(spec.direction), spec.stiffness,
-                            spec.damping, table, spec.series_stiffness,
+                            0 if inclined else (*ELEMENT_AXES, *ELEMENT_ROTATIONS).index(spec.direction),
+                            spec.stiffness, spec.damping, table, spec.series_stiffness,
                             tuple(spring.one_sided()) if spring is not None else None,
-                            spec.bump_stop.clearance if spec.bump_stop is not None else 0.0)
+                            spec.bump_stop.clearance if spec.bump_stop is not None else 0.0, orientation)
 
 
 def _unit(spec, cars: tuple) -> UnitParameters:

@@ -980,7 +980,8 @@ class ElementInput(Strict):
     name: str = Field(pattern=r"^[a-z][a-z0-9_]*$", max_length=60)
     between: list[str] = Field(min_length=2, max_length=2)
     at: list[list[Annotated[Length, Field(ge=-30, le=30)]]] = Field(min_length=2, max_length=2)
-    direction: Literal["x", "y", "z", "roll", "pitch", "yaw"]
+    # along or about an axis of body 0's frame, or along a vector [a, b, c] in it (an inclined element)
+    direction: Literal["x", "y", "z", "roll", "pitch", "yaw"] | list[Annotated[float, Field(ge=-1e3, le=1e3)]]
     # parsed in the direction's units (_in_the_direction_s_units)
     stiffness: Annotated[float, Field(gt=0, le=1e10)] | None = None
     damping: Annotated[float, Field(gt=0, le=1e8)] | None = None
@@ -1010,6 +1011,9 @@ class ElementInput(Strict):
     def _one_law(self):
         if any(len(point) != 3 for point in self.at):
             raise ValueError("at: give two points [x, y, z], one in each body's frame")
+        if isinstance(self.direction, list) and (len(self.direction) != 3 or not any(self.direction)):
+            raise ValueError(f"direction: x, y, z, roll, pitch, yaw, or a vector [a, b, c] in body 0's frame (not "
+                             f"zero), got {self.direction}")
         if self.between[0] == self.between[1]:
             raise ValueError(f"between: an element joins two different bodies, got {self.between[0]} twice")
         tables = [key for key in ("force_displacement", "bump_stop") if getattr(self, key) is not None]

@@ -655,21 +655,38 @@ def _described(p: VehicleParameters, bodies: dict, wheelset_z: list) -> list:
             elements.append(Element(d.name, el.LINEAR, body0, body1, local0, local1, stiffness=k6, damping=c6,
                                     rotation_channels=(moment, rotation) if d.stiffness else (moment,)))
             continue
-        length = (positions[name1][d.axis] + local1[d.axis]) - (positions[name0][d.axis] + local0[d.axis])
+        # the joint's axis in body 0's frame: an axis of it, or an inclined element's direction (both markers'
+        # frames then turn the joint's x onto it; the bodies are not rotated at the design position)
+        frame = np.eye(3) if d.orientation is None else _frame_along(d.orientation)
+        along = frame[:, d.axis]
+        gap = np.add(positions[name1], local1) - np.add(positions[name0], local0)
+        length = float(along @ gap)
+        turned = None if d.orientation is None else frame  # both markers' frames
         if d.force_displacement is not None:
-            shifted = list(local0)
-            shifted[d.axis] += length
-            elements.append(Element(d.name, el.BUMP_STOP, body0, body1, tuple(shifted), local1, axis=d.axis,
-                                    table=d.table()))
+            shifted = tuple(np.asarray(local0, dtype=float) + length * along)
+            elements.append(Element(d.name, el.BUMP_STOP, body0, body1, shifted, local1, turned, turned,
+                                    axis=d.axis, table=d.table()))
         elif d.stiffness is not None:
             k6, c6, offset = np.zeros((6, 6)), np.zeros((6, 6)), [0.0] * 6
             k6[d.axis, d.axis], c6[d.axis, d.axis], offset[d.axis] = d.stiffness, d.damping or 0.0, length
-            elements.append(Element(d.name, el.LINEAR, body0, body1, local0, local1, stiffness=k6, damping=c6,
-                                    offset=tuple(offset)))
+            elements.append(Element(d.name, el.LINEAR, body0, body1, local0, local1, turned, turned, stiffness=k6,
+                                    damping=c6, offset=tuple(offset)))
         else:
-            elements.append(_damper(d.name, body0, body1, local0, local1, d.axis, d.damping, d.force_velocity,
-                                    d.series, length))
+            damper = _damper(d.name, body0, body1, local0, local1, d.axis, d.damping, d.force_velocity, d.series,
+                             length)
+            damper.rotation0, damper.rotation1 = turned, turned
+            elements.append(damper)
     return elements
+
+
+def _frame_along(direction) -> np.ndarray:
+    """A rotation whose first column is the unit vector ``direction`` (the other two complete a right-handed
+    frame: y horizontal where it can be)."""
+    x = np.asarray(direction, dtype=float)
+    helper = np.array([0.0, 0.0, 1.0]) if abs(x[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    y = np.cross(helper, x)
+    y /= np.linalg.norm(y)
+    return np.column_stack([x, y, np.cross(x, y)])
 
 
 def _inter_car(p: VehicleParameters, carbodies: list) -> list:

@@ -81,8 +81,9 @@ class DescribedElement:
     ``stiffness`` (N/m; about an axis N m/rad) with its ``damping`` (N s/m; N m s/rad); or a damper: linear
     ``damping`` or a ``force_velocity`` table ((velocity m/s, force N) rows), in series with ``series`` (N/m;
     None: rigid ends); or, along x, y or z, a spring of ``force_displacement`` ((deflection m, force N) rows
-    from (0, 0), alike both ways) beyond +-``clearance`` (m; 0: a nonlinear spring, else a bump stop). It
-    starts unloaded at the design position."""
+    from (0, 0), alike both ways) beyond +-``clearance`` (m; 0: a nonlinear spring, else a bump stop).
+    ``orientation``: an inclined element's direction (a unit vector in body 0's frame; ``axis`` is then 0, the
+    joint's x axis turned onto it); None: along or about ``axis``. It starts unloaded at the design position."""
 
     name: str
     bodies: tuple
@@ -94,6 +95,7 @@ class DescribedElement:
     series: float | None = None
     force_displacement: tuple | None = None
     clearance: float = 0.0
+    orientation: tuple | None = None
 
     def table(self) -> np.ndarray:
         """(|d|, force) points of elements.BUMP_STOP's law (force against |d|, the sign of d): zero up to the
