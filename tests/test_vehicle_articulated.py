@@ -21,25 +21,12 @@ from railsim.vehicle.assembly import build_vehicle
 from railsim.vehicle.parameters import GRAVITY
 from railsim.wheelrail.forces import ContactParameters
 from tests.conftest import ROOT
-from tests.test_vehicle_layout import VEHICLES, built, vehicle, wheel_loads
+from tests.test_vehicle_layout import VEHICLES, accelerations, built, vehicle, wheel_loads
+from tests.test_vehicle_unit import carbody_vertical_accelerations
 
 ARTICULATED = VEHICLES / "irico_dmu_articulated.yaml"
 THREE_CAR = VEHICLES / "irico_dmu_three_car.yaml"
 BOGIE, WHEELSET = 3000.0, 1400.0  # kg: the IRICo car's (vehicles/irico_dmu.yaml)
-
-
-def start_accelerations(model) -> dict:
-    """Each body's acceleration at the start (M^-1 F of the assembled model), by the model's body names."""
-    mbs = model.mbs
-    settings = exu.SimulationSettings()
-    settings.timeIntegration.solverType = exu.DynamicSolverType.RK44
-    solver = exu.MainSolverExplicit()
-    solver.InitializeSolver(mbs, settings)  # type: ignore[call-arg]
-    solver.ComputeODE2RHS(mbs)
-    solver.ComputeMassMatrix(mbs)
-    mass = np.array(solver.GetSystemMassMatrix())
-    acceleration = np.linalg.solve(mass, np.array(solver.GetSystemResidual())[:len(mass)])
-    return {name: acceleration[mbs.GetNodeODE2Index(b["node"]):][:6] for name, b in model.bodies}
 
 
 def test_the_jacobs_unit_shares_its_bogies_as_the_lever_rule_says():
@@ -61,7 +48,7 @@ def test_the_jacobs_unit_shares_its_bogies_as_the_lever_rule_says():
     q = wheel_loads(model)
     # 0.05 % (issue 15; docs/vehicle.md, "Checks"): measured 0.038 %, as the single car (its wheels' start-up creep)
     assert q.sum() == pytest.approx(params.unit_weight, rel=5e-4)
-    start = start_accelerations(model)
+    start = accelerations(model)
     for name in names:
         if not name.startswith("wheelset"):  # round-off of 1e5 N forces over the masses (measured exactly 0)
             assert np.max(np.abs(start[name])) < 1e-9, name
@@ -81,15 +68,7 @@ def test_the_jacobs_unit_shares_its_bogies_as_the_lever_rule_says():
 def test_the_jacobs_unit_stays_settled_on_ideal_track():
     """2 s RK44 on ideal straight track: every carbody stays as still as the single car's."""
     params, model = built(vehicle(ARTICULATED))
-    mbs = model.mbs
-    store = dict(storeInternal=True, writeToFile=False)
-    sensors = [mbs.AddSensor(ii.SensorBody(bodyNumber=b["body"], localPosition=[0, 0, 0],
-                                           outputVariableType=exu.OutputVariableType.Acceleration, **store))
-               for b in model.carbodies]
-    mbs.Assemble()
-    assert mbs.SolveDynamic(solver_settings(2.0, 2000, 0.005), solverType=exu.DynamicSolverType.RK44)
-    for sensor in sensors:
-        vertical = mbs.GetSensorStoredData(sensor)[:, 3]
+    for vertical in carbody_vertical_accelerations(model):
         # The wheels' start-up creep pushes the cars along (1e-3 m/s^2 r.m.s. along x, as in the coupled unit); here
         # it acts through the articulations, 0.8 m below the carbodies' centres of gravity, and pitches them a little:
         # measured 3.8-6.3e-4 m/s^2 r.m.s. vertically, 3.9e-3 peak at 0.18 s, then dying away (below 2e-5 at 2 s).
@@ -117,7 +96,7 @@ def test_cars_of_different_kinds_carry_their_own_loads():
     assert [n for n, _ in model.comfort_points][3:6] == ["car2_front", "car2_centre", "car2_rear"]
     model.mbs.Assemble()
     assert wheel_loads(model).sum() == pytest.approx(params.unit_weight, rel=5e-4)
-    for name, value in start_accelerations(model).items():
+    for name, value in accelerations(model).items():
         if not name.startswith("wheelset"):
             assert np.max(np.abs(value)) < 1e-9, name
 
@@ -240,7 +219,7 @@ def test_described_elements_join_the_bodies_of_a_unit(write):
     model.compiled.evaluate_now(model.mbs)
     rows = model.compiled.latest_elements[len(model.suspension) - 2:, 0:3]
     assert np.max(np.abs(rows)) < 1e-6  # both unloaded at the start
-    for name, value in start_accelerations(model).items():
+    for name, value in accelerations(model).items():
         if not name.startswith("wheelset"):
             assert np.max(np.abs(value)) < 1e-9, name
 

@@ -52,7 +52,8 @@ def built(spec, compiled=True):
 
 
 def accelerations(model) -> dict:
-    """Each body's acceleration (x, y, z, then the angular ones) at the start: M^-1 F of the assembled model."""
+    """Each body's acceleration (x, y, z, then the angular ones) at the start: M^-1 F of the assembled model, by
+    the model's body names (assembly.body_names: carbody or car1_carbody.., bogie1.., wheelset1..)."""
     mbs = model.mbs
     settings = exu.SimulationSettings()
     settings.timeIntegration.solverType = exu.DynamicSolverType.RK44
@@ -62,9 +63,7 @@ def accelerations(model) -> dict:
     solver.ComputeMassMatrix(mbs)
     mass = np.array(solver.GetSystemMassMatrix())
     acceleration = np.linalg.solve(mass, np.array(solver.GetSystemResidual())[:len(mass)])
-    bodies = ([("carbody", model.carbody)] + [(f"bogie{i + 1}", b) for i, b in enumerate(model.bogies)]
-              + [(f"wheelset{i + 1}", w) for i, w in enumerate(model.wheelsets)])
-    return {name: acceleration[mbs.GetNodeODE2Index(b["node"]):][:6] for name, b in bodies}
+    return {name: acceleration[mbs.GetNodeODE2Index(b["node"]):][:6] for name, b in model.bodies}
 
 
 def wheel_loads(model) -> np.ndarray:

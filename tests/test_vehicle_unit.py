@@ -52,24 +52,30 @@ def test_the_unit_starts_settled_with_its_couplers_unloaded():
     model.compiled.evaluate_now(model.mbs)
     coupler = names.index("coupler1")
     assert np.all(model.compiled.latest_elements[coupler, 0:6] == 0.0)
-    start = accelerations(model)  # keyed carbody, bogie1.., wheelset1..: the first carbody is car 1's
-    for body in ["carbody"] + [f"bogie{i}" for i in range(1, 5)]:
+    start = accelerations(model)
+    for body in ["car1_carbody", "car2_carbody"] + [f"bogie{i}" for i in range(1, 5)]:
         # round-off of 10^5 N forces over the body masses (measured 1e-14), as tests/test_vehicle_layout.py
         assert np.max(np.abs(start[body])) < 1e-9, body
 
 
-def test_the_unit_stays_settled_on_ideal_track():
-    """2 s RK44 on ideal straight track: both carbodies stay as still as the single car's (1.0e-5 m/s^2 r.m.s.)."""
-    params, model = built(vehicle(UNIT))
+def carbody_vertical_accelerations(model, duration: float = 2.0) -> list:
+    """Each carbody's vertical acceleration (m/s^2) at every step of ``duration`` s of RK44 (1 ms) from the start."""
     mbs = model.mbs
     store = dict(storeInternal=True, writeToFile=False)
     sensors = [mbs.AddSensor(ii.SensorBody(bodyNumber=b["body"], localPosition=[0, 0, 0],
                                            outputVariableType=exu.OutputVariableType.Acceleration, **store))
                for b in model.carbodies]
     mbs.Assemble()
-    assert mbs.SolveDynamic(solver_settings(2.0, 2000, 0.005), solverType=exu.DynamicSolverType.RK44)
-    for sensor in sensors:
-        vertical = mbs.GetSensorStoredData(sensor)[:, 3]
+    assert mbs.SolveDynamic(solver_settings(duration, int(round(duration * 1000)), 0.005),
+                            solverType=exu.DynamicSolverType.RK44)
+    return [mbs.GetSensorStoredData(sensor)[:, 3] for sensor in sensors]
+
+
+def test_the_unit_stays_settled_on_ideal_track():
+    """2 s RK44 on ideal straight track: both carbodies stay as still as the single car's (1.0e-5 m/s^2 r.m.s.)."""
+    params, model = built(vehicle(UNIT))
+    mbs = model.mbs
+    for vertical in carbody_vertical_accelerations(model):
         # measured 7.4e-6 r.m.s., 3.7e-5 peak for both; the bounds are tests/test_vehicle_layout.py's (10 times the
         # single car's r.m.s. and 27 times its peak)
         assert np.sqrt(np.mean(vertical**2)) < 1e-4 and np.max(np.abs(vertical)) < 1e-3
