@@ -158,37 +158,6 @@ def test_a_short_articulated_run_gives_comfort_per_car(tmp_path):
     assert sum(summary["static_wheel_loads_n"]) == pytest.approx(summary["vehicle_weight_n"], rel=1e-3)
 
 
-JOINT = "{stiffness: [50 MN/m, 50 MN/m, 50 MN/m], roll_stiffness: 5 MN*m/rad}"
-COUPLER = "{stiffness: {displacement: [0, 20 mm], force: [0, 200 kN]}}"
-BAD_UNITS = [
-    (f"{{cars: 2, car_spacing: 18 m, coupler: {COUPLER}, articulation: {JOINT}}}", "vehicle.unit", "not both"),
-    # the IRICo car's bogies at +-9.5 m: 18 m apart, car 1's rear bogie and car 2's front one are 1 m apart
-    (f"{{cars: 2, car_spacing: 18 m, articulation: {JOINT}}}", "vehicle", "are one Jacobs bogie"),
-    (f"{{cars: [{{}}, {{geometry: {{wheel_radius: 0.46 m}}}}], car_spacing: 24.5 m, coupler: {COUPLER}}}",
-     "vehicle", "one wheel-rail contact"),
-    (f"{{cars: [{{}}, {{unit: {{cars: 2}}}}], car_spacing: 24.5 m, coupler: {COUPLER}}}", "vehicle",
-     "takes no unit"),
-    (f"{{cars: [{{}}, {{carbody: {{mas: 30 t}}}}], car_spacing: 24.5 m, coupler: {COUPLER}}}",
-     "vehicle.unit.cars.1.carbody.mas", "unknown key"),
-    (f"{{cars: [{{}}], car_spacing: 24.5 m, coupler: {COUPLER}}}", "vehicle.unit.cars", "at least 2"),
-    (f"{{cars: [{{}}, {{layout: {{bogies: [{{x: 9.5 m, axles: []}}, {{x: -9.5 m, axles: [0]}}]}}}}], "
-     f"car_spacing: 24.5 m, coupler: {COUPLER}}}", "vehicle.unit.cars.1.layout.bogies.0.axles", "no wheelsets"),
-]
-
-
-@pytest.mark.parametrize("unit, key, words", BAD_UNITS)
-def test_a_bad_unit_of_cars_is_one_line_naming_the_file_and_key(unit, key, words, write, capsys):
-    path = write("bad.yaml", f"""
-        vehicle:
-          extends: {VEHICLES / "irico_dmu.yaml"}#vehicle
-          unit: {unit}
-        """)
-    assert main(["validate", str(path)]) == 2
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1, err
-    assert f"{key}: " in err and words in err, err
-
-
 def test_described_elements_join_the_bodies_of_a_unit(write):
     """vehicle.elements on a unit: between the unit's bodies by their names (car2_carbody, bogie2, ...), each
     unloaded at the design position (its offset: the points' distance there, from the unit's design positions)."""

@@ -131,6 +131,25 @@ BAD_UNITS = [
 ]
 
 
+JOINT = "{stiffness: [50 MN/m, 50 MN/m, 50 MN/m], roll_stiffness: 5 MN*m/rad}"
+COUPLER = "{stiffness: {displacement: [0, 20 mm], force: [0, 200 kN]}}"
+# cars of different kinds and Jacobs units (tests/test_vehicle_articulated.py)
+BAD_UNITS += [
+    (f"{{cars: 2, car_spacing: 18 m, coupler: {COUPLER}, articulation: {JOINT}}}", "vehicle.unit", "not both"),
+    # the IRICo car's bogies at +-9.5 m: 18 m apart, car 1's rear bogie and car 2's front one are 1 m apart
+    (f"{{cars: 2, car_spacing: 18 m, articulation: {JOINT}}}", "vehicle", "are one Jacobs bogie"),
+    (f"{{cars: [{{}}, {{geometry: {{wheel_radius: 0.46 m}}}}], car_spacing: 24.5 m, coupler: {COUPLER}}}",
+     "vehicle", "one wheel-rail contact"),
+    (f"{{cars: [{{}}, {{unit: {{cars: 2}}}}], car_spacing: 24.5 m, coupler: {COUPLER}}}", "vehicle",
+     "takes no unit"),
+    (f"{{cars: [{{}}, {{carbody: {{mas: 30 t}}}}], car_spacing: 24.5 m, coupler: {COUPLER}}}",
+     "vehicle.unit.cars.1.carbody.mas", "unknown key"),
+    (f"{{cars: [{{}}], car_spacing: 24.5 m, coupler: {COUPLER}}}", "vehicle.unit.cars", "at least 2"),
+    (f"{{cars: [{{}}, {{layout: {{bogies: [{{x: 9.5 m, axles: []}}, {{x: -9.5 m, axles: [0]}}]}}}}], "
+     f"car_spacing: 24.5 m, coupler: {COUPLER}}}", "vehicle.unit.cars.1.layout.bogies.0.axles", "no wheelsets"),
+]
+
+
 @pytest.mark.parametrize("unit, key, words", BAD_UNITS)
 def test_a_bad_unit_is_one_line_naming_the_file_and_key(unit, key, words, write, capsys):
     path = write("bad.yaml", f"""
