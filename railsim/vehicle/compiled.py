@@ -61,6 +61,16 @@ class _Drained:
     next_output: int = 0
 
 
+def _ring_rows(buffer: np.ndarray, first: int, last: int, dtype) -> np.ndarray:
+    """A new ``dtype`` array of records first .. last of a ring buffer (record k in row k modulo its rows), copied
+    once from at most two slices (rows taken by an index array were copied twice: the drain took a third longer)."""
+    rows = buffer.shape[0]
+    start, end = first % rows, last % rows
+    if start <= end and last - first < rows:
+        return np.array(buffer[start:end + 1], dtype=dtype)
+    return np.concatenate((buffer[start:], buffer[:end + 1])).astype(dtype)
+
+
 def _no_contact_model() -> tuple:
     """ContactModel.packed stand-ins that the kernel never reads (no wheelsets)."""
     z1, z2 = np.zeros(2), np.zeros((2, 3))
@@ -114,7 +124,6 @@ class CompiledForces:
                                                           initialCoordinates=[0.0] * offset,
                                                           initialCoordinates_t=initial,
                                                           numberOfODE2Coordinates=offset))
-            mbs.AddObject(ObjectGenericODE2(nodeNumbers=[self.state_node], massMatrix=np.eye(offset)))
             self.nodes.append(self.state_node)
             sizes.append(offset)
         self.sizes = np.array(sizes, dtype=np.int64)
@@ -197,7 +206,14 @@ class CompiledForces:
                 native.warn_if_unavailable()
             kernel = vk.vehicle_ode2()
             self.handle = native.UserFunction("ode2", native.python_ode2(kernel, d.array), False, None, d.array, kernel)
-        self.object = mbs.AddObject(ObjectGenericODE2(nodeNumbers=self.nodes, forceUserFunction=self.handle.function))
+        # the state node's unit mass in the kernel's own object (one object less for Exudyn to visit per stage)
+        mass = exu.MatrixContainer()
+        if self.state_count:
+            first = self.size - self.state_count
+            ones = [[first + i, first + i, 1.0] for i in range(self.state_count)]
+            mass.SetWithSparseMatrixCSR(self.size, self.size, ones, useDenseMatrix=False)
+        self.object = mbs.AddObject(ObjectGenericODE2(nodeNumbers=self.nodes, massMatrix=mass,
+                                                      forceUserFunction=self.handle.function))
         self._gather = None
         self._ring = False
         self._drained = _Drained()
@@ -250,19 +266,17 @@ class CompiledForces:
         last = int(self.status[vk.LAST_CHECKED]) - (0 if final else 1)  # rows up to here are final
         rows = self.wheel_records.shape[0]
         if rows and last >= drained.next_step:
-            index = np.arange(drained.next_step, last + 1)
-            if len(index) > rows:
+            if last + 1 - drained.next_step > rows:
                 raise RuntimeError("the kernel's step records overran their ring buffer before they were drained")
-            drained.wheels.append(self.wheel_records[index % rows].astype(np.float32))
-            drained.times.append(s[vk.T0] + index * s[vk.STEP])
+            drained.wheels.append(_ring_rows(self.wheel_records, drained.next_step, last, np.float32))
+            drained.times.append(s[vk.T0] + np.arange(drained.next_step, last + 1) * s[vk.STEP])
             drained.next_step = last + 1
         outputs = self.output_records.shape[0]
         last_output = int(np.floor((last * s[vk.STEP]) / s[vk.PERIOD] + 1e-6))
         if outputs and last_output >= drained.next_output:
-            index = np.arange(drained.next_output, last_output + 1)
-            if len(index) > outputs:
+            if last_output + 1 - drained.next_output > outputs:
                 raise RuntimeError("the kernel's output records overran their ring buffer before they were drained")
-            drained.outputs.append(self.output_records[index % outputs].copy())
+            drained.outputs.append(_ring_rows(self.output_records, drained.next_output, last_output, np.float64))
             drained.next_output = last_output + 1
 
     def stop_message(self) -> str:

@@ -190,13 +190,15 @@ def table_value(table, start, length, x):
 
 
 @njit(cache=True, inline="always")
-def joint_state(e, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work, flex, flexible):
+def joint_state(e, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work, flex, flexible,
+                elastic):
     """Joint quantities of element row ``e``: u = (displacement, rotation), rate = (velocity, angular
     velocity), the joint frames a0, a1 and the lever arms of the marker points (global).
     The rotation angles (and a1) only where the element needs them (NEEDS_ANGLES), the angular
     velocity only where it damps rotations (NEEDS_OMEGA); zero otherwise. ``work``: (4, 3) scratch.
     ``flexible``: the body-1 marker sits on a flexible carbody, ``flex`` (4, 3) its elastic
-    displacement, velocity, rotation and angular velocity (body axes, flexible.deformation)."""
+    displacement, velocity, rotation and angular velocity (body axes, flexible.deformation); ``elastic``:
+    (1, 3, 3) scratch (the point's frame)."""
     b0, b1 = np.int64(e[BODY0]), np.int64(e[BODY1])
     _frame(rotations, b0, e, ROT0, a0)
     _point(positions, rotations, velocities, omegas, b0, e, LOCAL0, work, 0, 2, arm0, flex, False)
@@ -218,7 +220,6 @@ def joint_state(e, positions, rotations, velocities, omegas, a0, a1, arm0, arm1,
                                                + rotations[b1, c, 2] * flex[3, 2])
     if e[NEEDS_ANGLES] > 0:
         if flexible:  # the point's frame R1 exp([theta]x), then the marker's rotation
-            elastic = np.empty((1, 3, 3))
             point_frame(rotations[b1], flex[2], elastic[0])
             _frame(elastic, 0, e, ROT1, a1)
         else:

@@ -92,9 +92,10 @@ def _contact_model(d):
 # rates 8, irregularities ahead and behind 8, force, torque 6, rail forces 4, rotation 9, contacts 18, and
 # the per-wheel details), then _elements': per body (position, velocity, angular velocity 3 each,
 # rotation 9), its fixed part (joint frames a0, a1 9 each, arms 3 each, work 12, u, rate, force, local 6
-# each), per flexible point (deformation 12, force and moment 3 each), the modes, the circuit's springs
+# each, a flexible point's frame 9), per flexible point (deformation 12, force and moment 3 each), the
+# modes, the circuit's springs
 CONTACT_WORK = 62 + 2 * len(wr.DETAILS)
-PER_BODY_WORK, ELEMENT_WORK, PER_POINT_WORK = 18, 60, 18
+PER_BODY_WORK, ELEMENT_WORK, PER_POINT_WORK = 18, 69, 18
 
 
 def work_size(bodies: int, points: int, modes: int, springs: int) -> int:
@@ -114,7 +115,21 @@ def _contact(s, d, q, v, out, latest):
     width = len(wr.DETAILS)
     contacts = work[44:62].reshape((2, 9))
     details = work[62:62 + 2 * width].reshape((2, width))
-    model = _contact_model(d)
+    _wheelsets(s, _contact_model(d), q, v, out, latest, references, slots, wheelsets, track_slots, table, position,
+               velocity, omega, heads, head_rates, ahead, behind, force, torque, rail_forces, rotation, contacts,
+               details)
+
+
+# No reference counting in the loops of a stage (wheelrail/kernel.py's NO_REFERENCE_COUNTING: nothing there
+# allocates or hands an array back, and their callees compile the same way): every view (a row, a slice) and
+# every array argument otherwise costs calls that count references (a call each even for the directory's
+# views, which own no memory). Their callers make the directory's views. With the contact's
+# (wheelrail/kernel.py) the whole kernel went from 8.6 to 7.1 us per stage (benchmarks/bench_kernel.py).
+@njit(cache=True, **wr.NO_REFERENCE_COUNTING)
+def _wheelsets(s, model, q, v, out, latest, references, slots, wheelsets, track_slots, table, position, velocity,
+               omega, heads, head_rates, ahead, behind, force, torque, rail_forces, rotation, contacts, details):
+    """_contact's loop over the wheelsets (its views and scratch made by _contact)."""
+    width = len(wr.DETAILS)
     law = np.int64(s[LAW])
     step, ideal, ramp = s[RAIL_STEP], s[IDEAL_UNTIL], s[RAMP]
     for k in range(wheelsets.shape[0]):
@@ -165,6 +180,7 @@ def _elements(t, s, d, q, v, out, latest, keep):
     arm0, arm1, work = scratch[o + 18:o + 21], scratch[o + 21:o + 24], scratch[o + 24:o + 36].reshape((4, 3))
     u, rate = scratch[o + 36:o + 42], scratch[o + 42:o + 48]
     force, local = scratch[o + 48:o + 54], scratch[o + 54:o + 60]
+    elastic = scratch[o + 60:o + 69].reshape((1, 3, 3))
     o += ELEMENT_WORK
     # a flexible carbody (vehicle/flexible.py): each attachment point's elastic displacement, velocity,
     # rotation and angular velocity (carbody axes), once per stage; the forces on it, gathered per point
@@ -173,14 +189,39 @@ def _elements(t, s, d, q, v, out, latest, keep):
     point_moments = scratch[o + 15 * points:o + 18 * points].reshape((points, 3))
     modal = scratch[o + PER_POINT_WORK * points:o + PER_POINT_WORK * points + modes]
     compressions = scratch[o + PER_POINT_WORK * points + modes:]
+    deformed[:, :, :] = 0.0
+    point_forces[:, :] = 0.0
+    point_moments[:, :] = 0.0
+    _body_states(rigid, slots, references, q, v, positions, velocities, omegas, rotations)
+    if flex_index >= 0:
+        fx.deformation(shapes.reshape((points, modes, fx.SHAPE_SIZE)), q[flex_index:flex_index + modes],
+                       v[flex_index:flex_index + modes], deformed[:, 0, :], deformed[:, 1, :], deformed[:, 2, :],
+                       deformed[:, 3, :])
+    circuit_springs = int_vector(d, CIRCUIT_SPRINGS)
+    if circuit_springs.shape[0]:  # the circuit sets each air spring's static force and stiffnesses now
+        air_parameters = matrix(d, AIR_WORK)
+        _circuit(t, s, d, rows, circuit_springs, positions, rotations, velocities, omegas, v, out,
+                 matrix(d, AIR), air_parameters, a0, a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions,
+                 elastic)
+    carbody = _element_forces(rows, slots, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work,
+                              force, local, elastic, deformed, point_forces, point_moments, tables, air_parameters, v,
+                              out, latest, keep, np.int64(s[STATE_INDEX]), flex_index)
+    if flex_index >= 0:  # their virtual work on the modes
+        modal[:] = 0.0
+        fx.generalized_forces_world(rotations[carbody], shapes.reshape((points, modes, fx.SHAPE_SIZE)), point_forces,
+                                    point_moments, modal)
+        for k in range(modes):
+            out[flex_index + k] += modal[k]
+
+
+@njit(cache=True, **wr.NO_REFERENCE_COUNTING)
+def _body_states(rigid, slots, references, q, v, positions, velocities, omegas, rotations):
+    """Each rigid body's position, velocity, angular velocity (global) and rotation matrix (zero for the others)."""
     positions[:, :] = 0.0
     velocities[:, :] = 0.0
     omegas[:, :] = 0.0
     rotations[:, :, :] = 0.0
-    deformed[:, :, :] = 0.0
-    point_forces[:, :] = 0.0
-    point_moments[:, :] = 0.0
-    for b in range(bodies):
+    for b in range(references.shape[0]):
         if rigid[b] == 0:
             continue
         j = slots[b]
@@ -191,24 +232,22 @@ def _elements(t, s, d, q, v, out, latest, keep):
         r = rotations[b]
         for m in range(3):  # global angular velocity R w_local
             omegas[b, m] = r[m, 0] * v[j + 3] + r[m, 1] * v[j + 4] + r[m, 2] * v[j + 5]
-    state_base = np.int64(s[STATE_INDEX])
+
+
+@njit(cache=True, **wr.NO_REFERENCE_COUNTING)
+def _element_forces(rows, slots, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work, force,
+                    local, elastic, deformed, point_forces, point_moments, tables, air_parameters, v, out, latest, keep,
+                    state_base, flex_index):
+    """_elements' loop over the elements (its views and scratch made by _elements); returns the flexible
+    carbody's body (0 if none)."""
     no_states = v[0:0]
     carbody = 0
-    if flex_index >= 0:
-        fx.deformation(shapes.reshape((points, modes, fx.SHAPE_SIZE)), q[flex_index:flex_index + modes],
-                       v[flex_index:flex_index + modes], deformed[:, 0, :], deformed[:, 1, :], deformed[:, 2, :],
-                       deformed[:, 3, :])
-    circuit_springs = int_vector(d, CIRCUIT_SPRINGS)
-    if circuit_springs.shape[0]:  # the circuit sets each air spring's static force and stiffnesses now
-        air_parameters = matrix(d, AIR_WORK)
-        _circuit(t, s, d, rows, circuit_springs, positions, rotations, velocities, omegas, v, out,
-                 matrix(d, AIR), air_parameters, a0, a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions)
-    for e in range(count):
+    for e in range(rows.shape[0]):
         row = rows[e]
         point = np.int64(row[el.FLEX_POINT])
         flexible = point >= 0 and flex_index >= 0
         el.joint_state(row, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work,
-                       deformed[max(point, 0)], flexible)
+                       deformed[max(point, 0)], flexible, elastic)
         kind = np.int64(row[el.KIND])
         size = el.AIR_STATES if kind == el.AIR_SPRING else (1 if kind == el.MAXWELL else 0)
         if size:
@@ -228,17 +267,12 @@ def _elements(t, s, d, q, v, out, latest, keep):
             for m in range(6):
                 latest[e, m] = force[m]
                 latest[e, 6 + m] = u[m]
-    if flex_index >= 0:  # their virtual work on the modes
-        modal[:] = 0.0
-        fx.generalized_forces_world(rotations[carbody], shapes.reshape((points, modes, fx.SHAPE_SIZE)), point_forces,
-                                    point_moments, modal)
-        for k in range(modes):
-            out[flex_index + k] += modal[k]
+    return carbody
 
 
 @njit(cache=True)
 def _circuit(t, s, d, rows, springs, positions, rotations, velocities, omegas, v, out, reference, work_table, a0,
-             a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions):
+             a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions, elastic):
     """The pneumatic circuit (airspring/circuit.py): its state rates into the state node's entries of
     ``out``, and each air spring's current static force, K_ez, K_vz, air mass and orifice damping
     (the last two scale with the pressure) into ``work_table``, from the reference rows."""
@@ -247,7 +281,7 @@ def _circuit(t, s, d, rows, springs, positions, rotations, velocities, omegas, v
         row = rows[springs[k]]
         point = np.int64(row[el.FLEX_POINT])
         el.joint_state(row, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work,
-                       deformed[max(point, 0)], point >= 0 and flex_index >= 0)
+                       deformed[max(point, 0)], point >= 0 and flex_index >= 0, elastic)
         compressions[k] = reference[np.int64(row[el.AIR_ROW]), air.HEIGHT] - u[2]
     first = np.int64(s[STATE_INDEX]) + np.int64(s[CIRCUIT_STATE])
     params = vector(d, CIRCUIT)

@@ -10,9 +10,12 @@ numba, no Exudyn; must not import railsim.config.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.core import cpu as _cpu
+from numba.extending import overload
 
 from railsim.wheelrail import creep, laws
 
@@ -29,6 +32,10 @@ _fastsim = njit(cache=True)(creep.fastsim)
 _polach = njit(cache=True)(creep.polach)
 _linear = njit(cache=True, inline="always")(creep.linear_forces)
 _KALKER_SHE, _FASTSIM, _POLACH = (laws.LAWS[name].code for name in ("kalker_she", "fastsim", "polach"))
+# numba's internal flag for a function without reference counting, njit(**NO_REFERENCE_COUNTING): it must
+# allocate nothing and hand no array back (its arrays are borrowed), and the functions it calls compile so too.
+# The flag is not public: a numba without it compiles these functions as usual (slower, the same results).
+NO_REFERENCE_COUNTING: dict[str, Any] = {"_nrt": False} if hasattr(_cpu.CPUTargetOptions, "_nrt") else {}
 
 
 @njit(cache=True, inline="always")
@@ -105,8 +112,24 @@ def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start
     """
     if out is None:
         out = np.zeros((2, 9))
-    else:
-        out[:, :] = 0.0
+    deepest = wheel_contacts_into(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start, wheel_step, wheel_z,
+                               wheel_curvature, wheel_offset, wheel_radius, split, rail_top_y, hertz_ratio, hertz,
+                               kalker_ratio, kalker, modulus, shift_start, shift_step, strip_law, strip_curvature,
+                               minima, conicity, half_distance, cone_hertz_k, cone_a1, cone_b1, cone_kalker, u,
+                               height, roll, out)
+    return out, deepest
+
+
+# no reference counting (NO_REFERENCE_COUNTING): the calls that count references on its array arguments
+# otherwise cost about 5 % of the vehicle kernel's contact
+@njit(cache=True, **NO_REFERENCE_COUNTING)
+def wheel_contacts_into(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start, wheel_step, wheel_z,
+                        wheel_curvature, wheel_offset, wheel_radius, split, rail_top_y, hertz_ratio, hertz,
+                        kalker_ratio, kalker, modulus, shift_start, shift_step, strip_law, strip_curvature, minima,
+                        conicity, half_distance, cone_hertz_k, cone_a1, cone_b1, cone_kalker, u, height, roll, out):
+    """wheel_contacts into ``out`` (2, 9), which it zeroes first; returns the deepest vertical overlap (no
+    array: a function without reference counting must not hand one back)."""
+    out[:, :] = 0.0
     if conicity >= 0.0:  # the linear cone: one contact per wheel (ContactModel.conical)
         offset = half_distance - u
         gap = -conicity * u + height + offset * roll
@@ -115,11 +138,11 @@ def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start
         out[0, 1], out[0, 2], out[0, 3] = offset, 0.0, wheel_radius + conicity * u
         out[0, 4], out[0, 5] = cone_a1, cone_b1
         out[0, 6], out[0, 7], out[0, 8] = cone_kalker[0], cone_kalker[1], cone_kalker[2]
-        return out, max(-gap, 0.0)
+        return max(-gap, 0.0)
     out[0, 3] = out[1, 3] = wheel_radius
     t = (u - shift_start) / shift_step
     if not 0.0 <= t <= strip_law.shape[0] - 1:  # the wheel is off its rail
-        return out, 0.0
+        return 0.0
     i = min(int(t), strip_law.shape[0] - 2)
     w = t - i
     nearest = i if w < 0.5 else i + 1
@@ -186,7 +209,7 @@ def wheel_contacts(rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start
         out[r, 0], out[r, 1], out[r, 2], out[r, 3] = n, e / n, g / n, rr / n
         out[r, 4], out[r, 5] = semi_a * scale, semi_b * scale
         out[r, 6], out[r, 7], out[r, 8] = _interp3(kalker_ratio, kalker, math.log(semi_a / semi_b))
-    return out, deepest
+    return deepest
 
 
 @njit(cache=True, inline="always")
@@ -218,6 +241,19 @@ def creep_forces(law, xi, eta, spin, a, b, normal_force, friction, shear_modulus
     return fx, fy
 
 
+def contacts_scratch(contacts):
+    """``contacts``, or a new (2, 9) array if it is None (for one_wheelset: compiled, the branch is chosen by
+    type, so that one_wheelset given its scratch compiles without reference counting)."""
+    return np.zeros((2, 9)) if contacts is None else contacts
+
+
+@overload(contacts_scratch)
+def _contacts_scratch(contacts):
+    if contacts is None or isinstance(contacts, (types.NoneType, types.Omitted)):
+        return lambda contacts: np.zeros((2, 9))
+    return lambda contacts: contacts
+
+
 @njit(cache=True)
 def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, position, rotation, velocity, omega,
                  rails, rail_rates, force, torque, rail_forces, details, contacts=None):
@@ -235,6 +271,7 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
      wheel_offset, wheel_radius, split, rail_top_y, hertz_ratio, hertz, kalker_ratio, kalker, modulus, shift_start,
      shift_step, strip_law, strip_curvature, minima, conicity, half_distance, cone_hertz_k, cone_a1, cone_b1,
      cone_kalker) = model
+    found = contacts_scratch(contacts)  # a wheel's contacts (wheel_contacts_into)
     a0, a1, a2 = rotation[0, 1], rotation[1, 1], rotation[2, 1]  # the axle in the track frame
     roll = math.atan2(a2, a1)
     speed = max(abs(velocity[0]), minimum_speed)
@@ -246,11 +283,11 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
         # rolling moves the wheel's lowest points sideways by r0 roll (profiles); the linear cone takes
         # the rolling-radius difference 2 conicity y as it is defined, without that coupling
         u = side * (position[1] + (wheel_radius * roll if conicity < 0.0 else 0.0) - lateral)
-        found, deepest = wheel_contacts(
+        deepest = wheel_contacts_into(
             rail_y, rail_z, rail_angle, rail_half_cos, strip, wheel_start, wheel_step, wheel_z, wheel_curvature,
             wheel_offset, wheel_radius, split, rail_top_y, hertz_ratio, hertz, kalker_ratio, kalker, modulus,
             shift_start, shift_step, strip_law, strip_curvature, minima, conicity, half_distance, cone_hertz_k,
-            cone_a1, cone_b1, cone_kalker, u, position[2] - vertical, side * roll, contacts)
+            cone_a1, cone_b1, cone_kalker, u, position[2] - vertical, side * roll, found)
         wheel_y = wheel_z_total = fx_total = fy_total = n_total = 0.0
         largest = -1.0
         for r in range(2):
@@ -298,6 +335,13 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
         details[s, 3], details[s, 4], details[s, 5] = wheel_y, wheel_z_total, deepest
 
 
+# one_wheelset for the kernels (wheelset_contact): the same function, compiled without reference counting
+# (NO_REFERENCE_COUNTING; given the contacts scratch, it allocates nothing), which otherwise costs about
+# 0.3 us per stage of the vehicle kernel (its 14 arrays of the model alone). Not cached on its own (it would
+# share one_wheelset's cache index); the cached kernels that call it hold its code.
+_one_wheelset_borrowed = njit(**NO_REFERENCE_COUNTING)(one_wheelset.py_func)
+
+
 @njit(cache=True, inline="always")
 def wheelset_motion(reference, q, v, j, height, nominal_spin, position, rotation, velocity, omega):
     """A wheelset's pose and motion from the ODE2 coordinates ``q``, velocities ``v`` of its rotation-vector
@@ -332,8 +376,8 @@ def wheelset_contact(model, shear, friction, law, hunt_crossley, minimum_speed, 
     torque[:] = 0.0
     rail_forces[:] = 0.0
     details[:, :] = 0.0
-    one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, position, rotation, velocity, omega,
-                 heads, head_rates, force, torque, rail_forces, details, contacts)
+    _one_wheelset_borrowed(model, shear, friction, law, hunt_crossley, minimum_speed, position, rotation, velocity,
+                           omega, heads, head_rates, force, torque, rail_forces, details, contacts)
 
 
 @njit(cache=True)
