@@ -134,3 +134,33 @@ def test_a_unit_s_flexible_modes_are_named_per_car(unit_spec):
         matches = [m for m in found if m.name == f"{car} carbody vertical bending"]
         # the couplers act along x and the gangway dampers laterally: each car bends as the single car (9.99 Hz)
         assert len(matches) == 1 and matches[0].frequency_hz == pytest.approx(given, rel=0.03), car
+
+
+def test_a_unit_s_modal_forces_are_each_car_s_virtual_work(unit_spec):
+    # two flexible carbodies turned differently (a unit in a curve, pitching): each point's force enters the modes
+    # in its own carbody's axes, sum_i Phi(r_i) . R_car(i)^T F_i + Theta(r_i) . R_car(i)^T M_i
+    params, model = _model(unit_spec)
+    k = model.compiled
+    q, v = k.state()
+    car1, car2 = (k.slot_indices[b["slot"]] for b in model.carbodies)
+    q[car1 + 3:car1 + 6] += [0.01, -0.02, 0.05]  # rotation coordinates: car 1 rolled, pitched and yawed
+    q[car2 + 3:car2 + 6] += [-0.02, 0.01, -0.04]
+    flex, count = int(k.scalars[vk.FLEX_INDEX]), int(k.scalars[vk.FLEX_MODES])
+    q[flex:flex + count] += np.random.default_rng(5).normal(0, 2e-3, count)
+    out = np.zeros(k.size)
+    vk.evaluate(0.0, q, v, out, k.directory.array, False)
+    joints = k.latest_elements
+    shapes = k.directory.get(vk.FLEX_SHAPES).reshape(-1, count, fx.SHAPE_SIZE)
+    expected = np.zeros(count)
+    for e, element in enumerate(model.suspension):
+        if element.flex_point < 0:
+            continue
+        own = k.slot_indices[element.body1["slot"]]
+        rotation = simulation.rotation_matrices(q[None, own + 3:own + 6])[0]
+        b = k.slot_indices[element.body0["slot"]]
+        a0 = simulation.rotation_matrices(q[None, b + 3:b + 6])[0]
+        force, torque = -a0 @ joints[e, :3], -a0 @ joints[e, 3:6]
+        phi = shapes[element.flex_point]
+        expected += phi[:, :3] @ (rotation.T @ force) + phi[:, 3:] @ (rotation.T @ torque)
+    assert np.max(np.abs(expected[:3])) > 1e3 and np.max(np.abs(expected[3:])) > 1e3  # both cars' springs
+    assert out[flex:flex + count] == pytest.approx(expected, rel=1e-10, abs=1e-6)

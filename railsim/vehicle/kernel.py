@@ -203,13 +203,11 @@ def _elements(t, s, d, q, v, out, latest, keep):
         _circuit(t, s, d, rows, circuit_springs, positions, rotations, velocities, omegas, v, out,
                  matrix(d, AIR), air_parameters, a0, a1, arm0, arm1, u, rate, work, deformed, flex_index, compressions,
                  elastic)
-    carbody = _element_forces(rows, slots, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work,
-                              force, local, elastic, deformed, point_forces, point_moments, tables, air_parameters, v,
-                              out, latest, keep, np.int64(s[STATE_INDEX]), flex_index)
+    _element_forces(rows, slots, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work, force,
+                    local, elastic, deformed, point_forces, point_moments, tables, air_parameters, v, out, latest,
+                    keep, np.int64(s[STATE_INDEX]), flex_index)
     if flex_index >= 0:  # their virtual work on the modes
-        modal[:] = 0.0
-        fx.generalized_forces_world(rotations[carbody], shapes.reshape((points, modes, fx.SHAPE_SIZE)), point_forces,
-                                    point_moments, modal)
+        fx.generalized_forces(shapes.reshape((points, modes, fx.SHAPE_SIZE)), point_forces, point_moments, modal)
         for k in range(modes):
             out[flex_index + k] += modal[k]
 
@@ -238,10 +236,9 @@ def _body_states(rigid, slots, references, q, v, positions, velocities, omegas, 
 def _element_forces(rows, slots, positions, rotations, velocities, omegas, a0, a1, arm0, arm1, u, rate, work, force,
                     local, elastic, deformed, point_forces, point_moments, tables, air_parameters, v, out, latest, keep,
                     state_base, flex_index):
-    """_elements' loop over the elements (its views and scratch made by _elements); returns the flexible
-    carbody's body (0 if none)."""
+    """_elements' loop over the elements (its views and scratch made by _elements); the forces on flexible
+    carbodies' points into point_forces and point_moments, each in its carbody's axes."""
     no_states = v[0:0]
-    carbody = 0
     for e in range(rows.shape[0]):
         row = rows[e]
         point = np.int64(row[el.FLEX_POINT])
@@ -258,16 +255,21 @@ def _element_forces(rows, slots, positions, rotations, velocities, omegas, a0, a
         el.element_force(row, u, rate, states, state_rates, tables, air_parameters, force, local)
         b0, b1 = np.int64(row[el.BODY0]), np.int64(row[el.BODY1])
         el.apply(out, slots[b0], slots[b1], rotations[b0], rotations[b1], a0, arm0, arm1, force, work)
-        if flexible:  # the element's force and torque on the carbody: -a0 f at the point
-            carbody = b1
+        if flexible:  # the element's force and torque on its carbody, -a0 f at the point, in that carbody's axes
+            # (each point is one element's; a unit's carbodies each turn their own way)
             for m in range(3):
                 point_forces[point, m] -= a0[m, 0] * force[0] + a0[m, 1] * force[1] + a0[m, 2] * force[2]
                 point_moments[point, m] -= a0[m, 0] * force[3] + a0[m, 1] * force[4] + a0[m, 2] * force[5]
+            r1 = rotations[b1]
+            f0, f1, f2 = point_forces[point, 0], point_forces[point, 1], point_forces[point, 2]
+            m0, m1, m2 = point_moments[point, 0], point_moments[point, 1], point_moments[point, 2]
+            for m in range(3):
+                point_forces[point, m] = r1[0, m] * f0 + r1[1, m] * f1 + r1[2, m] * f2
+                point_moments[point, m] = r1[0, m] * m0 + r1[1, m] * m1 + r1[2, m] * m2
         if keep:
             for m in range(6):
                 latest[e, m] = force[m]
                 latest[e, 6 + m] = u[m]
-    return carbody
 
 
 @njit(cache=True)
