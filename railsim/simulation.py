@@ -590,7 +590,7 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         names = [f"wheelset{k // 2 + 1}_{'left' if k % 2 == 0 else 'right'}" for k in range(wheels)]
         try:
             result = safety.en14363(solver_rate["time_s"], distance, solver_rate["Y"], q,
-                                    np.repeat(params.unit_wheel_loads(), 2), names,
+                                    np.repeat(params.static_wheel_loads(), 2), names,
                                     [f"wheelset{k + 1}" for k in range(wheels // 2)],
                                     zone_start_m=min(zone_start_m, 0.5 * float(distance[-1])),
                                     speed_kmh=scenario.speed * 3.6, series=plot_series)

@@ -341,9 +341,9 @@ class VehicleParameters:
         return GRAVITY * sum(masses)
 
     def resting_shares(self, car: int) -> tuple:
-        """(bogie index over the unit, weight N) of each bogie carbody ``car`` rests on: its weight, at its centre of
-        gravity (x = 0), shared by beam_shares over those bogies' centres (equal secondary springs under a rigid
-        carbody)."""
+        """(bogie index over the unit, share of the carbody's weight) of each bogie carbody ``car`` rests on: its
+        weight, at its centre of gravity (x = 0), shared by beam_shares over those bogies' centres (equal secondary
+        springs under a rigid carbody)."""
         bogies = self.unit_bogies()
         resting = [b for b, bogie in enumerate(bogies) if car in bogie.cars]
         supports = [bogies[b].local_x[bogies[b].cars.index(car)] for b in resting]
@@ -406,10 +406,6 @@ class VehicleParameters:
             loads.extend(GRAVITY * (bogie_mass * share + bogie.kind.wheelset.mass) / 2
                          for share in beam_shares(bogie.axles))
         return tuple(loads)
-
-    def unit_wheel_loads(self) -> tuple:
-        """Q0 per wheel of each wheelset of the unit (N), front to back (static_wheel_loads)."""
-        return self.static_wheel_loads()
 
     def static_wheel_load(self) -> float:
         """The largest Q0 per wheel (N): the fastest contact modes, the step limit (vehicle/stepping.py)."""
