@@ -1139,7 +1139,7 @@ class VehicleInput(Strict):
         the wheel's spin); one car only."""
         if not elements:
             return elements
-        if any(info.data.get(key) is None for key in ("secondary",)) or not {"layout", "unit"} <= info.data.keys():
+        if info.data.get("secondary") is None or not {"layout", "unit"} <= info.data.keys():
             return elements  # the car itself is refused already, and that error is reported
         bodies, standard = _bodies_and_standard_names(info.data)
         carbodies = [body for body in bodies if body.endswith("carbody")]
