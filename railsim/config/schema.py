@@ -49,7 +49,7 @@ from railsim.config.validation import (
     unit,
 )
 from railsim.units import UnitError, to_si
-from railsim.vehicle.parameters import beam_shares
+from railsim.vehicle.parameters import beam_shares, unit_running_gear
 from railsim.wheelrail.laws import CREEP_LAWS
 
 # ---------------------------------------------------------------- air spring
@@ -1076,12 +1076,9 @@ def _bodies_and_standard_names(data: dict) -> tuple:
     else:
         cars = [([len(axles) for _, axles in car.bogie_axles()], car.secondary) for car in unit.cars]
     shared = unit is not None and unit.articulation is not None  # Jacobs: a car's front bogie is the one ahead's
-    axles, secondaries = [], []
-    for k, (counts, car_secondary) in enumerate(cars):
-        for i, count in enumerate(counts):
-            if not (shared and k > 0 and i == 0):
-                axles.append(count)
-                secondaries.append(car_secondary)
+    owners = [resting[0] for resting in unit_running_gear([counts for counts, _ in cars], shared)]
+    axles = [cars[car][0][i] for car, i in owners]
+    secondaries = [cars[car][1] for car, _ in owners]
     carbodies = ["carbody"] if unit is None else [f"car{c + 1}_carbody" for c in range(len(cars))]
     bodies = (carbodies + [f"bogie{i + 1}" for i in range(len(axles))]
               + [f"wheelset{k + 1}" for k in range(sum(axles))])
@@ -1193,14 +1190,14 @@ class VehicleInput(Strict):
         """x of every wheelset of the unit from car 1's centre of gravity, front to back (m); one car: its own.
         A Jacobs bogie's axles count once (VehicleParameters.unit_wheelset_positions)."""
         spacing = self.unit.car_spacing if self.unit is not None else 0.0
-        shared = self.unit is not None and self.unit.articulation is not None
-        positions: list[float] = []
-        for car, spec in enumerate(self.car_specs()):
-            axles = spec.wheelset_positions()
-            if shared and car > 0:  # its front bogie is the car ahead's rear one
-                axles = axles[len(spec.bogie_axles()[0]):]
-            positions += [x - car * spacing for x in axles]
-        return positions
+        gears = [spec.bogie_axles() for spec in self.car_specs()]
+        return [(gears[car][i][0] + dx) - car * spacing for (car, i), *_ in unit_running_gear(gears, self.jacobs)
+                for dx in gears[car][i][1]]
+
+    @property
+    def jacobs(self) -> bool:
+        """A unit on shared Jacobs bogies (an articulation instead of couplers)."""
+        return self.unit is not None and self.unit.articulation is not None
 
     def bogie_axles(self) -> list:
         """(bogie centre x, its axles' x from the centre) of each bogie, front to back (m)."""

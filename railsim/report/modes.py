@@ -8,6 +8,7 @@ import numpy as np
 from matplotlib.figure import Figure  # no pyplot: the user's backend and figures stay as they are
 
 from railsim.results import save_figure
+from railsim.vehicle.parameters import unit_running_gear
 
 CARBODY_HALF_WIDTH = 1.4  # m, drawing only
 DRAWN_AMPLITUDE = 0.35  # m: the largest displacement of a drawn mode shape
@@ -19,26 +20,23 @@ def _outlines(spec) -> dict:
     r0 = spec.geometry.wheel_radius
     unit = spec.unit  # a unit: every car, car 1 at x = 0, named as the model names them
     spacing = unit.car_spacing if unit is not None else 0.0
-    shared = unit is not None and unit.articulation is not None  # Jacobs: a car's front bogie is the one ahead's
+    cars = spec.car_specs()
+    gears = [car_spec.bogie_axles() for car_spec in cars]  # (centre x, its axles' x from the centre), front to back
     bodies = {}
-    bogie, number = 0, 0
-    for car, car_spec in enumerate(spec.car_specs()):
-        gear = car_spec.bogie_axles()  # (centre x, its axles' x from the centre), front to back
+    for car, (car_spec, gear) in enumerate(zip(cars, gears)):
         reach = max(abs(xb + dx) for xb, axles in gear for dx in axles)  # the farthest axle from the carbody centre
-        shift = -car * spacing
         half = min(reach + 2.0, spacing / 2 - 0.1) if unit is not None else reach + 2.0
         name = f"car{car + 1}_carbody" if unit is not None else "carbody"
-        bodies[name] = (shift, car_spec.geometry.carbody_cg_height, half, CARBODY_HALF_WIDTH, 1.2, 0.6)
-        for k, (xb, axles) in enumerate(gear):
-            if shared and car > 0 and k == 0:
-                continue
-            bogie += 1
-            g = car_spec.geometry
-            bodies[f"bogie{bogie}"] = (shift + xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
-                                       g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
-            for dx in axles:
-                number += 1
-                bodies[f"wheelset{number}"] = (shift + xb + dx, r0, r0, 0.75, r0, 0.0)
+        bodies[name] = (-car * spacing, car_spec.geometry.carbody_cg_height, half, CARBODY_HALF_WIDTH, 1.2, 0.6)
+    number = 0
+    for bogie, ((car, i), *_) in enumerate(unit_running_gear(gears, spec.jacobs), start=1):  # its owner's
+        (xb, axles), g = gears[car][i], cars[car].geometry
+        shift = -car * spacing
+        bodies[f"bogie{bogie}"] = (shift + xb, g.bogie_cg_height, max(abs(dx) for dx in axles) + 0.6,
+                                   g.primary_lateral_semi_spacing + 0.1, 0.15, 0.0)
+        for dx in axles:
+            number += 1
+            bodies[f"wheelset{number}"] = (shift + xb + dx, r0, r0, 0.75, r0, 0.0)
     return bodies
 
 

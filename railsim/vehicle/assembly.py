@@ -459,21 +459,21 @@ def _suspension(p: VehicleParameters, carbodies: list, bogies: list, wheelsets: 
                                     (xb, 0, centre_local_z), axis=1,
                                     table=c.bump_stop.table()))
         if len(unit_bogie.cars) == 2:
-            elements.append(_articulation(p, unit_bogie, carbodies))
+            elements.append(_articulation(p, i, unit_bogie, carbodies))
     return elements
 
 
-def _articulation(p: VehicleParameters, bogie, carbodies: list) -> Element:
+def _articulation(p: VehicleParameters, index: int, bogie, carbodies: list) -> Element:
     """The joint of a Jacobs bogie (``articulationK``, between cars K and K + 1) at the bogie's centre and the
     articulation's height: LINEAR, stiff along x, y, z and in roll, free in pitch and yaw, in the front
-    carbody's axes. It carries the rear car's share on the bogie (its offset along z: the joint pushes the rear
-    carbody up and the front one down by that share, which the front car's springs on the bogie carry)."""
+    carbody's axes. It carries the rear car's share on the bogie (unit bogie ``index``; its offset along z: the
+    joint pushes the rear carbody up and the front one down by that share, which the front car's springs on the
+    bogie carry)."""
     assert p.unit is not None and p.unit.articulation is not None
     joint = p.unit.articulation
     front, rear = bogie.cars
     cars = p.car_parameters
-    bogie_index = p.unit_bogies().index(bogie)
-    load = dict(p.resting_shares(rear))[bogie_index] * cars[rear].carbody.mass * GRAVITY
+    load = dict(p.resting_shares(rear))[index] * cars[rear].carbody.mass * GRAVITY
     kx, ky, kz, k_roll = joint.stiffness
     local0, local1 = ((x, 0.0, joint.height - cars[car].carbody_cg_height) for car, x in zip(bogie.cars, bogie.local_x))
     return Element(f"articulation{front + 1}", el.LINEAR, carbodies[front], carbodies[rear], local0, local1,

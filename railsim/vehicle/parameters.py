@@ -225,6 +225,22 @@ class BogieKind:
     primary_damping: tuple
 
 
+def unit_running_gear(gears: list, jacobs: bool) -> list:
+    """The bogies of a unit, front to back, each as the list of (car, the bogie's index in that car's gear) of the
+    cars resting on it, its owner (the front car) first. ``gears``: each car's bogies, front to back (any items);
+    ``jacobs``: neighbouring cars share a bogie, car k's rearmost being car k + 1's frontmost. The one rule of a
+    unit's running gear, for the physics (VehicleParameters.unit_bogies) and the description (the schema's
+    checks and positions, the drawings)."""
+    bogies: list[list] = []
+    for car, gear in enumerate(gears):
+        for i in range(len(gear)):
+            if jacobs and car > 0 and i == 0:
+                bogies[-1].append((car, 0))
+            else:
+                bogies.append([(car, i)])
+    return bogies
+
+
 @dataclass(frozen=True)
 class CarLayout:
     """The car's running gear: the bogie centres' x from the carbody's centre of gravity (m, + forward)
@@ -306,16 +322,15 @@ class VehicleParameters:
         """UnitBogie per bogie of the unit, front to back: each car's layout in turn, a Jacobs unit's
         neighbouring cars sharing one (car k's rearmost is car k + 1's frontmost: the schema checks that
         they coincide)."""
-        shared = self.unit is not None and self.unit.articulation is not None
-        bogies: list[UnitBogie] = []
-        for car, (cp, offset) in enumerate(zip(self.car_parameters, self.car_offsets)):
-            gear = cp.running_gear
-            for i, (xb, axles) in enumerate(zip(gear.bogies, gear.axles)):
-                if shared and car > 0 and i == 0:
-                    ahead = bogies[-1]
-                    bogies[-1] = UnitBogie(ahead.x, ahead.axles, ahead.cars + (car,), ahead.local_x + (xb,), ahead.kind)
-                else:
-                    bogies.append(UnitBogie(offset + xb, tuple(axles), (car,), (xb,), cp.bogie_kind(i)))
+        cars, offsets = self.car_parameters, self.car_offsets
+        gears = [list(zip(cp.running_gear.bogies, cp.running_gear.axles)) for cp in cars]
+        jacobs = self.unit is not None and self.unit.articulation is not None
+        bogies = []
+        for resting in unit_running_gear(gears, jacobs):
+            car, i = resting[0]
+            xb, axles = gears[car][i]
+            bogies.append(UnitBogie(offsets[car] + xb, tuple(axles), tuple(c for c, _ in resting),
+                                    tuple(gears[c][j][0] for c, j in resting), cars[car].bogie_kind(i)))
         return tuple(bogies)
 
     def bogie_kind(self, bogie: int) -> BogieKind:
