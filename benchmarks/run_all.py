@@ -11,6 +11,7 @@ import bench_connector  # noqa: E402
 import bench_kernel  # noqa: E402
 import bench_native  # noqa: E402
 import bench_rig_study  # noqa: E402
+import bench_track  # noqa: E402
 import bench_vehicle  # noqa: E402
 import bench_wheelrail  # noqa: E402
 
@@ -28,11 +29,13 @@ def main() -> None:
     native = bench_native.main(repeats=5)
     print("== vehicle kernel: per-stage cost of its parts")
     kernel = bench_kernel.main(repeats=7)
+    print("== track frames: the readable path's look-ups on a curved layout")
+    track = bench_track.main(repeats=7)
     print("== vehicle: reference run vs built-in skeleton")
     vehicle = bench_vehicle.main(60.0, runs=5)
     out = Path(__file__).resolve().parent / "out" / "bench.json"
     write_json(out, {"connector": connector, "rig_study": study, "wheelrail": wheelrail, "native": native,
-                     "kernel": kernel, "vehicle": vehicle,
+                     "kernel": kernel, "track": track, "vehicle": vehicle,
                      "software": software_versions()})
     print(f"written {out}")
 

@@ -17,6 +17,7 @@ end of the segment before it to the start of the segment after it.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -274,32 +275,91 @@ def lateral_acceleration_in_track_plane(speed: float, curvature, cant_angle):
 class TrackFrames:
     """Fast scalar look-up of the track frame for the solver: origin and axes at arc length s.
 
-    The frame has x along the track, y to the left in the canted track plane and z normal to it;
-    it is tabulated every ``spacing`` metres and interpolated linearly (heading and cant vary
-    slowly, so 0.5 m keeps the lateral position error below a micrometre on R >= 150 m).
+    The frame has x along the track, y to the left in the canted track plane and z normal to it.
+    The design geometry is tabulated at nodes that include every segment boundary, at most
+    ``spacing`` apart (each segment split evenly), so that inside a table interval the curvature is
+    linear in s (constant on tangents and arcs, a ramp on clothoids). Within an interval:
+
+    * curvature is that linear function and heading its exact integral, a quadratic in s: both are
+      continuous at the nodes (to rounding), so the wheelsets see no kink every table step;
+    * the plan position is a cubic Hermite between the nodes' positions with the exact heading
+      direction as slope (dx/ds = cos psi, dy/ds = sin psi);
+    * the cant angle is linear between the nodes.
+
+    Measured against :meth:`TrackGeometry.evaluate` (tests/test_track_smooth.py, 0.5 m nodes): the
+    position error is below 1e-9 m on R 1200 m and on R 250 m with clothoids and cant ramps (the
+    Hermite's error is h^4 kappa^3 / 384 on an arc, 1e-11 m on R 250 m), where linear
+    interpolation of x and y had a chord error of h^2 / (8 R), 26 um on R 1200 m, which put lines at
+    n V / 0.5 m into the wheel loads. The cant angle's error is below 1e-7 rad (asin of a linear
+    cant ramp is nearly linear). Plain Python floats, no numpy per call (cost per call:
+    benchmarks/bench_track.py).
 
     Parameters
     ----------
     geometry : TrackGeometry
         The track.
     spacing : float, optional
-        Table spacing, m (default 0.5 m).
+        Largest node spacing, m (default 0.5 m).
     """
 
     def __init__(self, geometry: TrackGeometry, spacing: float = 0.5):
-        count = int(math.ceil(geometry.length / spacing)) + 1
-        s = np.linspace(0.0, geometry.length, count)
+        if spacing <= 0:
+            raise ValueError("spacing must be > 0")
+        counts = [max(1, int(math.ceil(segment.length / spacing - 1e-9))) for segment in geometry.segments]
+        s = np.concatenate([start + segment.length * np.arange(count) / count
+                            for start, segment, count in zip(geometry.start, geometry.segments, counts)]
+                           + [[geometry.length]])
         e = geometry.evaluate(s)
-        self.spacing = s[1] - s[0]
+        self.spacing = float(spacing)
         self.length = geometry.length
-        self.table = np.column_stack([e["x"], e["y"], e["heading"], e["cant_angle"], e["curvature"]]).tolist()
+        # the nodes, for inspection: rows of s, x, y, heading, cant angle, curvature
+        self.table = np.column_stack([s, e["x"], e["y"], e["heading"], e["cant_angle"], e["curvature"]]).tolist()
+        width = geometry.cant_reference_width
+        # per interval: s0, h, x0, y0, x1, y1, h cos psi0, h sin psi0, h cos psi1, h sin psi1, psi0,
+        # kappa0, curvature rate, cant angle at s0, cant angle rate. Curvature and cant follow the
+        # interval's own segment, so a jump in the design (a curve entered without a transition)
+        # stays at the segment's end node instead of being smeared over the interval before it.
+        self._intervals = []
+        i = 0
+        for k, count in enumerate(counts):
+            start, length = geometry.start[k], geometry._lengths[k]
+            rate = (geometry._k1[k] - geometry._k0[k]) / length
+            cant_rate = (geometry._c1[k] - geometry._c0[k]) / length
+            for _ in range(count):
+                s0, s1 = s[i], s[i + 1]
+                h = s1 - s0
+                psi0, psi1 = e["heading"][i], e["heading"][i + 1]
+                cant0 = math.asin((geometry._c0[k] + cant_rate * (s0 - start)) / width)
+                cant1 = math.asin((geometry._c0[k] + cant_rate * (s1 - start)) / width)
+                self._intervals.append((
+                    s0, h, e["x"][i], e["y"][i], e["x"][i + 1], e["y"][i + 1],
+                    h * math.cos(psi0), h * math.sin(psi0), h * math.cos(psi1), h * math.sin(psi1),
+                    psi0, geometry._k0[k] + rate * (s0 - start), rate, cant0, (cant1 - cant0) / h))
+                i += 1
+        # segment look-up: start, node spacing, first and last interval of each segment
+        first = np.concatenate([[0], np.cumsum(counts)]).tolist()
+        self._segment_starts = geometry.start.tolist()
+        self._segments = [(float(geometry.start[k]), geometry._lengths[k] / counts[k], first[k], first[k + 1] - 1)
+                          for k in range(len(counts))]
 
-    def _row(self, s: float):
-        u = min(max(s / self.spacing, 0.0), len(self.table) - 1.000001)
-        i = int(u)
-        w = u - i
-        a, b = self.table[i], self.table[i + 1]
-        return [a[k] + w * (b[k] - a[k]) for k in range(5)]
+    def _interval(self, s: float):
+        """The table interval holding arc length s (clipped to the track) and s's offset in it."""
+        s = min(max(s, 0.0), self.length)
+        start, h, first, last = self._segments[bisect.bisect_right(self._segment_starts, s) - 1]
+        row = self._intervals[min(first + int((s - start) / h), last)]
+        return row, s - row[0]
+
+    def _point(self, s: float):
+        """Plan position, heading, cant angle and curvature at arc length s."""
+        row, u = self._interval(s)
+        t = u / row[1]
+        t2 = t * t
+        t3 = t2 * t
+        h00, h10, h01, h11 = 2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, 3 * t2 - 2 * t3, t3 - t2
+        x = h00 * row[2] + h10 * row[6] + h01 * row[4] + h11 * row[8]
+        y = h00 * row[3] + h10 * row[7] + h01 * row[5] + h11 * row[9]
+        heading = row[10] + u * (row[11] + 0.5 * u * row[12])
+        return x, y, heading, row[13] + u * row[14], row[11] + u * row[12]
 
     def locate(self, x: float, y: float, s_guess: float) -> float:
         """Arc length of the centreline point nearest to a plan position, by three Newton steps.
@@ -318,7 +378,7 @@ class TrackFrames:
         """
         s = s_guess
         for _ in range(3):
-            cx, cy, heading, _, _ = self._row(s)
+            cx, cy, heading, _, _ = self._point(s)
             s += (x - cx) * math.cos(heading) + (y - cy) * math.sin(heading)
         return min(max(s, 0.0), self.length)
 
@@ -339,7 +399,7 @@ class TrackFrames:
         curvature : float
             Curvature there, 1/m.
         """
-        cx, cy, heading, cant, curvature = self._row(s)
+        cx, cy, heading, cant, curvature = self._point(s)
         ch, sh = math.cos(heading), math.sin(heading)
         # track axes: x along the heading; y left, tilted by the cant (right rail up for cant > 0,
         # i.e. the plane rolls by -cant about x); z normal to the plane
