@@ -445,15 +445,15 @@ class Study:
     """
 
     def __init__(self, path, overrides=()):
-        from railsim.config import validate
-        from railsim.config.schema import ScenarioSpec
+        from railsim.config import InputError
         from railsim.jobs.compare import expand_cases
 
         self.path = Path(path)
         self.overrides = tuple(overrides)
-        self._cases = expand_cases(self.path, self.overrides)
-        for case in self._cases:  # every case now, as `railsim validate` would, not when it runs
-            validate(ScenarioSpec, case.input())
+        self._cases = expand_cases(self.path, self.overrides)  # each case validated, as `railsim validate` would
+        problem = next((case.problem for case in self._cases if case.problem), None)
+        if problem:
+            raise InputError(problem)
 
     @classmethod
     def from_yaml(cls, path) -> Study:

@@ -22,7 +22,7 @@ MAX_QUANTITY_CHARS = 200  # a quantity string longer than this is not one someon
 MAX_EXPONENT = 100  # '**' and '^' take plain numbers up to this size: '10**10**10' would never finish
 
 # a plain number (YAML 1.2 / Python float syntax): the SI value itself, e.g. "32e3"
-_NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 # an exponent: '**' or '^', then a plain number, optionally in parentheses, not followed by another power
 _EXPONENT = re.compile(r"(?:\*\*|\^)\s*(\(\s*)?([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?![\d.eE])(?(1)\s*\))"
                        r"(?!\s*(?:\*\*|\^))")
@@ -93,7 +93,7 @@ def to_si(value, si_unit: str) -> float:
         if len(text) > MAX_QUANTITY_CHARS:
             raise UnitError(f"expected {describe(si_unit)}, got a text of {len(text)} characters "
                             f"(the limit is {MAX_QUANTITY_CHARS})")
-        if _NUMBER.fullmatch(text):  # a bare number is SI, also when YAML or the shell kept it as text
+        if NUMBER.fullmatch(text):  # a bare number is SI, also when YAML or the shell kept it as text
             result = float(text)
         else:
             result = _parse_quantity(text, si_unit)
@@ -102,6 +102,27 @@ def to_si(value, si_unit: str) -> float:
     if not math.isfinite(result):
         raise UnitError(f"expected a finite value, got {_shown(repr(value))}")
     return result
+
+
+def written_unit(value) -> str:
+    """The unit written after the number of a quantity string ("80 km/h" -> "km/h"); "" for a bare number.
+
+    Raises :class:`UnitError` when the text after the number is not a unit.
+    """
+    if not isinstance(value, str):
+        return ""
+    text = value.strip()
+    match = NUMBER.match(text)
+    if match is None:
+        raise UnitError(f"expected a number with a unit such as '80 km/h', got '{_shown(text)}'")
+    unit_text = text[match.end():].strip()
+    if unit_text:
+        _check_exponents(unit_text)
+        try:
+            _REGISTRY.Unit(unit_text)
+        except Exception:  # pint raises assorted parser errors on garbage
+            raise UnitError(f"'{_shown(unit_text)}' in '{_shown(text)}' is not a unit") from None
+    return unit_text
 
 
 def _parse_quantity(text: str, si_unit: str) -> float:

@@ -7,13 +7,15 @@ Must not import the physics rooms.
 from __future__ import annotations
 
 import difflib
-from typing import Annotated, Any
+import logging
+import typing
+from typing import Annotated, Any, NoReturn
 
 import pydantic
 from pydantic import BeforeValidator, Field
 
 from railsim.config.yamlio import InputError, Mapping, Where, excerpt, where_of
-from railsim.units import UnitError, to_si
+from railsim.units import NUMBER, UnitError, to_si
 
 
 def _quantity_parser(si_unit: str):
@@ -23,6 +25,7 @@ def _quantity_parser(si_unit: str):
         except UnitError as error:
             raise ValueError(str(error)) from None
 
+    parse.si_unit = si_unit  # type: ignore[attr-defined]  # read by field_unit
     return parse
 
 
@@ -94,26 +97,142 @@ def _message(error: Any) -> str:
     return message
 
 
-def validate(model: type[pydantic.BaseModel], tree: dict, prefix: tuple = ()):
-    """Validate ``tree`` against ``model``; raise :class:`InputError` naming file, line and key."""
+# places of values set from outside a file (railsim.config.yamlio.Where: "--set KEY", "with_ KEY", "FILE sweep
+# KEY"): a bare number there is SI, said once
+OVERRIDE_SOURCES = ("--set ", "with_ ")
+SWEEP_SOURCE = " sweep "
+log = logging.getLogger("railsim.config")
+_NOTED: set = set()  # notes already given in this process
+
+
+def validate(model: type[pydantic.BaseModel], tree: dict, prefix: tuple = (), notes: bool = True):
+    """Validate ``tree`` against ``model``; raise :class:`InputError` naming file, line and key.
+
+    With ``notes``, a bare number set by an override (``--set``, ``with_``, a sweep) for a quantity
+    with a dimension is accepted as SI and said in one line (once per process and override):
+    ``--set scenario.speed=120: a bare number is SI: taken as 120 m/s``.
+    """
     try:
-        return model.model_validate(tree)
+        result = model.model_validate(tree)
     except pydantic.ValidationError as exc:
-        errors = exc.errors()
-        # a misspelt key also shows up as a missing one; report the spelling, it explains both
-        errors.sort(key=lambda e: e["type"] != "extra_forbidden")
-        error = errors[0]
-        location = _clean(error["loc"])
-        where = where_of(tree, location)
-        key = ".".join(_short(part) for part in prefix + location) or "(top level)"
-        message = _message(error)
-        if error["type"] == "extra_forbidden":
-            missing = [str(_clean(e["loc"])[-1]) for e in errors
-                       if e["type"] == "missing" and _clean(e["loc"])[:-1] == location[:-1]]
-            close = difflib.get_close_matches(str(location[-1]), missing, n=1)
-            if close:
-                message = f"unknown key; did you mean '{close[0]}'?"
-        raise InputError(f"{where}: {key}: {message}") from None
+        _raise_one(exc, tree, prefix)
+    if notes:
+        for note in bare_number_notes(tree, result):
+            if note not in _NOTED:
+                _NOTED.add(note)
+                log.warning(note)
+    return result
+
+
+def _raise_one(exc: pydantic.ValidationError, tree: dict, prefix: tuple) -> NoReturn:
+    """The first of pydantic's errors as one InputError naming file, line and key."""
+    errors = exc.errors()
+    # a misspelt key also shows up as a missing one; report the spelling, it explains both
+    errors.sort(key=lambda e: e["type"] != "extra_forbidden")
+    error = errors[0]
+    location = _clean(error["loc"])
+    where = where_of(tree, location)
+    key = ".".join(_short(part) for part in prefix + location) or "(top level)"
+    message = _message(error)
+    if error["type"] == "extra_forbidden":
+        missing = [str(_clean(e["loc"])[-1]) for e in errors
+                   if e["type"] == "missing" and _clean(e["loc"])[:-1] == location[:-1]]
+        close = difflib.get_close_matches(str(location[-1]), missing, n=1)
+        if close:
+            message = f"unknown key; did you mean '{close[0]}'?"
+    raise InputError(f"{where}: {key}: {message}") from None
+
+
+
+def _unit_in(annotation, metadata=()) -> str | None:
+    """The SI unit of a quantity type (its parser's), searching Annotated, Optional, unions and containers."""
+    for item in metadata:
+        unit_text = getattr(getattr(item, "func", None), "si_unit", None)
+        if unit_text is not None:
+            return unit_text
+    if typing.get_origin(annotation) is Annotated:
+        return _unit_in(typing.get_args(annotation)[0], typing.get_args(annotation)[1:])
+    units = {found for arg in typing.get_args(annotation) if (found := _unit_in(arg)) is not None}
+    return units.pop() if len(units) == 1 else None
+
+
+def field_quantity(instance, dotted_key: str) -> tuple[Any, str] | None:
+    """(value in SI, SI unit) of the quantity at ``dotted_key`` of a validated model, or None.
+
+    The unit is "" for a pure number. None where the key is not a quantity field (a name, a choice,
+    a group of keys), or cannot be followed through the model (a key a validator rewrites).
+    """
+    node, info = instance, None
+    for part in dotted_key.split("."):
+        fields = getattr(type(node), "model_fields", None)
+        if fields is None or part not in fields:
+            return None
+        info = fields[part]
+        node = getattr(node, part)
+    si_unit = None if info is None else _unit_in(info.annotation, info.metadata)
+    return None if si_unit is None else (node, si_unit)
+
+
+def field_unit(instance, dotted_key: str) -> str | None:
+    """The SI unit of the quantity at ``dotted_key`` of a validated model (see :func:`field_quantity`)."""
+    found = field_quantity(instance, dotted_key)
+    return None if found is None else found[1]
+
+
+def _bare_number(value) -> bool:
+    if isinstance(value, bool):
+        return False
+    if isinstance(value, (int, float)):
+        return True
+    if isinstance(value, list):
+        return bool(value) and all(_bare_number(item) for item in value)
+    return isinstance(value, str) and NUMBER.fullmatch(value.strip()) is not None
+
+
+def bare_number_notes(tree, instance) -> list[str]:
+    """One line per override that gave a bare number to a quantity with a dimension: it is taken as SI.
+
+    An override is a value whose place (railsim.config.yamlio.Where) is a ``--set``, ``with_`` or
+    sweep source (OVERRIDE_SOURCES); values written in a file are SI by the files' rule and get none.
+    """
+    notes = []
+
+    def walk(node, path):
+        if not isinstance(node, Mapping):
+            return
+        for key, value in node.items():
+            where = node.key_where.get(key)
+            dotted = f"{path}.{key}" if path else str(key)
+            if isinstance(value, Mapping):
+                walk(value, dotted)
+            elif where is not None and _from_outside(where) and _bare_number(value):
+                si_unit = field_unit(instance, dotted)
+                if si_unit:  # dimensionless or not a quantity: nothing to say
+                    notes.append(_note(where, value, si_unit))
+
+    walk(tree, "")
+    return notes
+
+
+def _from_outside(where: Where) -> bool:
+    return where.line is None and (where.source.startswith(OVERRIDE_SOURCES) or SWEEP_SOURCE in where.source)
+
+
+def _note(where: Where, value, si_unit: str) -> str:
+    if isinstance(value, list):
+        return f"{where}: a bare number is SI: [{', '.join(map(_shown, value))}] taken in {si_unit}"
+    other = _EXAMPLE_UNITS.get(si_unit)
+    example = f" (write the unit to mean another, e.g. '{_shown(value)} {other}')" if other else ""
+    return f"{where}: a bare number is SI: {_shown(value)} taken as {_shown(value)} {si_unit}{example}"
+
+
+def _shown(value) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value).strip()
+
+
+# a common non-SI unit per dimension, for the notes' example
+_EXAMPLE_UNITS = {"m/s": "km/h", "m": "mm", "m**3": "L", "Pa": "bar", "N/m": "kN/m", "N*s/m": "kN*s/m", "N": "kN",
+                  "kg": "t", "s": "min", "K": "degC"}
 
 
 def check_options(model: type[pydantic.BaseModel], options: dict, command: str = "") -> pydantic.BaseModel:
@@ -161,5 +280,5 @@ def _clean(location) -> tuple:
 
 __all__ = ["Area", "Damping", "Density", "Dimensionless", "Force", "ForcePerRadian", "Frequency", "Length", "Mass",
            "MassPerLength", "MomentOfInertia", "Pressure", "Quantity", "RotationalStiffness", "SectionStiffness",
-           "Stiffness", "Strict", "Temperature", "Time", "Velocity", "check_field", "check_options", "unit",
-           "validate"]
+           "Stiffness", "Strict", "Temperature", "Time", "Velocity", "bare_number_notes", "check_field",
+           "check_options", "field_quantity", "field_unit", "unit", "validate"]

@@ -47,7 +47,7 @@ from railsim.config.yamlio import Mapping, Where, set_path
 from railsim.jobs import pool
 from railsim.outputs import SUMMARY_NAME, written_by
 from railsim.safety import flat_verdicts
-from railsim.units import UnitError, to_si
+from railsim.units import UnitError, to_si, written_unit
 
 STUDY_KEYS = ("variants", "sweep", "seeds")
 # comfort: railsim.comfort.INDEX_TABLE's study columns (worst measuring point); EN 14363: each quantity, and _ok
@@ -73,6 +73,9 @@ class Case:
     tree: dict  # plain resolved input
     digest: str
     mapping: Mapping | None = None  # the same input with its file and line information, for error messages
+    spec: ScenarioSpec | None = None  # the validated input (expand_cases), or None with its problem
+    problem: str = ""  # why the case does not validate: it fails in the table without running
+    swept: tuple = ()  # the keys of ``parameters`` its study sweeps (the others: its variant's, and seed)
 
     def input(self) -> dict:
         """The case's input to validate: with file and line information where it has them."""
@@ -101,13 +104,24 @@ def _label(value) -> str:
 
 
 def _sweep_values(where, key, spec):
+    """The values of one swept key: a list as written, or a range {start, stop, step[, unit]}.
+
+    A range is counted in its unit (``unit``, else the unit written with ``start``; bare numbers are
+    in that unit) and each value is written with it ("80 km/h"), so the schema converts it to SI as
+    any value in a file; a range with no unit anywhere gives bare numbers, which are SI.
+    """
     if isinstance(spec, list):
         values = list(spec)
     elif isinstance(spec, dict) and {"start", "stop", "step"} <= set(spec):
+        unknown = set(spec) - {"start", "stop", "step", "unit"}
+        if unknown:
+            raise InputError(f"{where}: sweep.{key}.{sorted(map(str, unknown))[0]}: unknown key "
+                             "(expected start, stop, step, unit)")
         unit = spec.get("unit", "")
         if not isinstance(unit, str):
-            raise InputError(f"{where}: sweep.{key}.unit: expected a unit such as 'm/s', got {excerpt(unit)}")
+            raise InputError(f"{where}: sweep.{key}.unit: expected a unit such as 'km/h', got {excerpt(unit)}")
         try:
+            unit = unit.strip() or written_unit(spec["start"])
             start, stop, step = (to_si(spec[k], unit) for k in ("start", "stop", "step"))
         except UnitError as error:
             raise InputError(f"{where}: sweep.{key}: {error}") from None
@@ -117,7 +131,8 @@ def _sweep_values(where, key, spec):
         if count > MAX_CASES:
             raise InputError(f"{where}: sweep.{key}: {count:,} values; a study runs at most {MAX_CASES} cases")
         # 12 significant digits: the range's rounding noise (0.30000000000000004) is not part of the value
-        values = [float(f"{start + i * step:.12g}") for i in range(count)]
+        numbers = [float(f"{start + i * step:.12g}") for i in range(count)]
+        values = [f"{number:.12g} {unit}" for number in numbers] if unit else numbers
     else:
         raise InputError(f"{where}: sweep.{key}: expected a list of values or {{start, stop, step}}")
     if not values:
@@ -215,10 +230,11 @@ def expand_cases(path, overrides=()) -> list[Case]:
                          f"seeds are {total} cases; a study runs at most {MAX_CASES}")
     cases = []
     for variant_name, variant_tree in variants:
+        changed = _variant_values(tree, variant_name)
         for combination in combinations:
             for seed in seed_list:
                 resolved = copy.deepcopy(variant_tree)
-                parameters = {}
+                parameters = dict(changed)
                 for key, value in combination.items():
                     set_path(resolved, key, value, Where(f"{path} sweep {key}"))
                     parameters[key] = value
@@ -230,7 +246,8 @@ def expand_cases(path, overrides=()) -> list[Case]:
                 if seed is not None:
                     parts.append(f"seed{seed}")
                 plain = to_plain(resolved)
-                cases.append(Case(_case_name(parts), variant_name, parameters, plain, input_digest(plain), resolved))
+                cases.append(Case(_case_name(parts), variant_name, parameters, plain, input_digest(plain), resolved,
+                                  swept=tuple(combination)))
     names = {}
     for case in cases:
         if case.name in names:  # only variant names written like generated parts can get here
@@ -239,7 +256,97 @@ def expand_cases(path, overrides=()) -> list[Case]:
             raise InputError(f"{where}: the case '{case.name}' would have the folder of a file the study writes "
                              f"itself (DIR/{case.name}); rename the variant")
         names[case.name] = case
+    for case in cases:
+        _check_case(case, f"{path} sweep ")
     return cases
+
+
+def _variant_values(tree, name: str) -> dict:
+    """The values a variant sets that can be a table's column: its dotted overrides of a number or a text
+    (a mapping or list it sets is in its resolved input only)."""
+    overrides = (tree.get("variants") or {}).get(name) if isinstance(tree.get("variants"), dict) else None
+    if not isinstance(overrides, dict):
+        return {}
+    return {str(key): value for key, value in overrides.items()
+            if isinstance(value, (str, int, float)) and not isinstance(value, bool)}
+
+
+def _check_case(case: Case, swept: str) -> None:
+    """Validate a case before any runs. A misspelt key (every case has it) or a swept value the schema
+    refuses (``swept``: where sweep values are from) is the study's error, said once with file and key;
+    another bad value (a variant's) fails that case alone, in its row of the table."""
+    try:
+        case.spec = validate(ScenarioSpec, case.input())
+    except InputError as error:
+        if "unknown key" in str(error) or str(error).startswith(swept):
+            raise
+        case.problem = str(error)
+
+
+def parameter_values(case: Case) -> dict:
+    """The case's changed values: {key: {"value": as written, "si": in SI, "unit": SI unit}} (the unit
+    and SI value where the key is a quantity); what the case's summary.json and the tables carry."""
+    from railsim.config.validation import field_quantity
+
+    values = {}
+    for key, value in case.parameters.items():
+        entry: dict = {"value": to_plain(value)}
+        found = field_quantity(case.spec, key) if case.spec is not None and key != "seed" else None
+        if found is not None:
+            entry["si"], entry["unit"] = to_plain(list(found[0]) if isinstance(found[0], tuple) else found[0]), found[1]
+        values[key] = entry
+    return values
+
+
+@dataclass(frozen=True)
+class ParameterColumn:
+    """One changed value across a study's cases, as a column of its tables.
+
+    ``unit`` is the one unit every case wrote the value in (``km/h``), else the quantity's SI unit
+    (``m/s``), or "" for a number without dimension or a value that is not a quantity (a file name);
+    ``values`` maps a case name to the value in ``unit`` (a float) or as written. A case that does not
+    change the key has no entry.
+    """
+
+    key: str
+    unit: str
+    values: dict
+    swept: bool = False  # a key of the study's sweep (not a variant's value, not the seed)
+
+    @property
+    def title(self) -> str:
+        """The column's heading: the key and its unit in brackets."""
+        return f"{self.key} [{self.unit}]" if self.unit else self.key
+
+    @property
+    def numeric(self) -> bool:
+        """Whether every value is a number (a column to plot against)."""
+        return bool(self.values) and all(isinstance(value, (int, float)) and not isinstance(value, bool)
+                                         for value in self.values.values())
+
+
+def parameter_columns(cases: list[Case]) -> list[ParameterColumn]:
+    """The changed values of a study (variants' overrides, swept keys, the seed), one column each, in the
+    order they were first given; each value in the one unit the cases wrote it in, else in SI."""
+    keys = list(dict.fromkeys(key for case in cases for key in case.parameters))
+    entries = {case.name: parameter_values(case) for case in cases}
+    columns = []
+    for key in keys:
+        found = {name: values[key] for name, values in entries.items() if key in values}
+        quantity = all("unit" in entry and isinstance(entry["si"], (int, float)) for entry in found.values())
+        swept = any(key in case.swept for case in cases)
+        if not quantity:
+            columns.append(ParameterColumn(key, "", {name: entry["value"] for name, entry in found.items()}, swept))
+            continue
+        written = {written_unit(entry["value"]) for entry in found.values()}
+        if len(written) == 1 and "" not in written:  # one unit, as the user wrote it
+            unit = written.pop()
+            values = {name: to_si(entry["value"], unit) for name, entry in found.items()}
+        else:  # bare numbers (SI) or several units: SI
+            unit = next(iter(found.values()))["unit"]
+            values = {name: float(entry["si"]) for name, entry in found.items()}
+        columns.append(ParameterColumn(key, unit, values, swept))
+    return columns
 
 
 def _written_by_a_run(name: str) -> bool:
@@ -289,9 +396,12 @@ def _run_case(case: Case, output_dir: str, run=None) -> dict:
         if run is None:
             from railsim.simulation import run_resolved as run
 
+        if case.problem:
+            raise InputError(case.problem)
         kept = _clear_case_folder(folder)
-        spec = validate(ScenarioSpec, case.input())
-        summary = run(spec.scenario, case.tree, folder, progress=False, extra={"input_digest": case.digest})
+        spec = case.spec if case.spec is not None else validate(ScenarioSpec, case.input(), notes=False)
+        summary = run(spec.scenario, case.tree, folder, progress=False,
+                      extra={"input_digest": case.digest, "parameters": parameter_values(case)})
         status = "ok" if summary.get("complete") else "incomplete"
         if status == "ok":
             results.write_completion_marker(folder, case.digest, REQUIRED_OUTPUTS,
@@ -437,9 +547,8 @@ def air_spring_tasks(cases) -> dict:
     seen = set()
     settings = RigSettings(amplitude=AIR_SPRING_AMPLITUDE_M, settle_time=AIR_SPRING_SETTLE_TIME_S)
     for case in cases:
-        try:
-            spec = validate(ScenarioSpec, case.input())
-        except Exception:  # noqa: BLE001 - that case fails in its own run, with its error in the table
+        spec = case.spec
+        if spec is None:  # that case fails in the table, with its error
             continue
         air = spec.scenario.vehicle.secondary.air_spring
         if air is None:
@@ -473,12 +582,10 @@ def _check_channels(case: Case, path, overrides) -> None:
     from railsim.outputs import ChannelPatternError, locate_channel_error
     from railsim.simulation import check_output_channels
 
-    try:
-        scenario = validate(ScenarioSpec, case.input()).scenario
-    except InputError:
+    if case.spec is None:
         return  # the case itself is bad: it fails on its own, with its own message
     try:
-        check_output_channels(scenario)
+        check_output_channels(case.spec.scenario)
     except ChannelPatternError as error:
         raise locate_channel_error(error, path, overrides) from None
 
@@ -521,11 +628,15 @@ def run_study(path, output_dir, jobs: int = 1, scheduler: str | None = None, ove
         bar.close()
     for case in cases:  # whatever the way out, every case has a row
         records.setdefault(case.name, _stopped(case, "not run", _interrupted_words() if interrupt.requested() else ""))
-    rows = [_row(case, records[case.name]) for case in cases]
-    parameter_keys = sorted({key for case in cases for key in case.parameters})
+    columns = parameter_columns(cases)
+    rows = [_row(case, records[case.name], columns) for case in cases]
+    parameter_keys = [column.title for column in columns]
     header = list(COLUMNS[:3]) + parameter_keys + list(COLUMNS[3:])
     results.write_csv(output / "comparison.csv", header,
                       [[row.get(key, "") for key in header] for row in rows])
+    seed_header, seed_rows = seed_statistics(rows, columns)
+    if seed_rows:
+        results.write_csv(output / "comparison_seeds.csv", seed_header, seed_rows)
     statuses = {case.name: records[case.name]["status"] for case in cases}
     results.write_json(output / SUMMARY_NAME, {
         "complete": all(status == "ok" for status in statuses.values()),
@@ -534,13 +645,52 @@ def run_study(path, output_dir, jobs: int = 1, scheduler: str | None = None, ove
                               "input_digest": case.digest} for case in cases}})
     from railsim.report.study import write_comparison
 
-    write_comparison(cases, rows, parameter_keys, output, path, _air_spring_curves(panels, rig_outcomes))
+    write_comparison(cases, rows, columns, output, path, _air_spring_curves(panels, rig_outcomes),
+                     (seed_header, seed_rows))
     try:
         import pandas
 
         return pandas.DataFrame(rows, columns=header)
     except ImportError:
         return rows
+
+
+def seed_quantities() -> list[str]:
+    """The results aggregated over seeds: the comfort indices and the EN 14363 quantities."""
+    return list(STUDY_INDEX_KEYS) + [key for key in flat_verdicts(None) if not key.endswith("_ok")
+                                     and key != "safety_passed"]
+
+
+def seed_statistics(rows: list[dict], columns: list[ParameterColumn]) -> tuple[list[str], list[list]]:
+    """Each result's mean, sample standard deviation, min and max over the seeds of each case.
+
+    Cases that differ only in ``seed`` are one group (same variant and the same other changed values);
+    the finished ("ok") cases of a group count. Returns (header, rows) of comparison_seeds.csv; no rows
+    when the study has no seeds.
+    """
+    titles = [column.title for column in columns if column.key != "seed"]
+    if not any(column.key == "seed" for column in columns):
+        return [], []
+    quantities = seed_quantities()
+    header = ["variant", *titles, "seeds", "seeds_finished"] + [f"{quantity}_{statistic}" for quantity in quantities
+                                                                  for statistic in ("mean", "std", "min", "max")]
+    groups: dict = {}
+    for row in rows:
+        groups.setdefault((row["variant"], *(_value_text(row.get(title, "")) for title in titles)), []).append(row)
+    table = []
+    for members in groups.values():
+        finished = [row for row in members if str(row["status"]).startswith("ok")]
+        line = [members[0]["variant"], *(members[0].get(title, "") for title in titles), len(members), len(finished)]
+        for quantity in quantities:
+            values = np.array([row.get(quantity, math.nan) for row in finished], dtype=float)
+            values = values[np.isfinite(values)]
+            if len(values) == 0:
+                line += [math.nan] * 4
+                continue
+            spread = float(np.std(values, ddof=1)) if len(values) > 1 else math.nan
+            line += [float(np.mean(values)), spread, float(np.min(values)), float(np.max(values))]
+        table.append(line)
+    return header, table
 
 
 def _worst(summary, key):
@@ -552,14 +702,16 @@ def _status(record: dict) -> str:
     return record["status"] + (" (skipped)" if record.get("skipped") else "")
 
 
-def _row(case: Case, record: dict) -> dict:
+def _row(case: Case, record: dict, columns: list[ParameterColumn]) -> dict:
     row = {"case": case.name, "variant": case.variant, "status": _status(record), "error": record["error"],
-           **case.parameters}
+           **{column.title: column.values[case.name] for column in columns if case.name in column.values}}
     summary = record.get("summary")
     if summary:
         row.update({**{key: _worst(summary, key) for key in STUDY_INDEX_KEYS},
                     **flat_verdicts(summary.get("safety", {}).get("en14363")),
                     "real_time_factor": summary.get("real_time_factor", float("nan"))})
+        # not a column: the limits of the case's EN 14363 quantities, for the plots
+        row["limits"] = (summary.get("safety", {}).get("en14363") or {}).get("limits", {})
     else:
         row.update({key: float("nan") for key in COLUMNS[3:-1]})
     return row

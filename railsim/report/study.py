@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.figure import Figure  # no pyplot: the user's backend and figures stay as they are
 from scipy import signal
 
-from railsim.comfort.indices import INDEX_TABLE
+from railsim.comfort.indices import INDEX_TABLE, N_SCALE, WZ_SCALE
 from railsim.report.run import limit_decades
 from railsim.results import read_timeseries, save_figure
 from railsim.safety import flat_verdicts
@@ -29,6 +29,8 @@ def _psd_plot(cases, rows, output):
         t = channels["time_s"]
         rate = 1.0 / (t[1] - t[0])
         for panel, axis in zip(axes, "yz"):
+            if f"floor_centre_a{axis}_mps2" not in channels:  # the case's output channels left it out
+                continue
             f, psd = signal.welch(channels[f"floor_centre_a{axis}_mps2"], fs=rate, nperseg=min(len(t), int(10 * rate)))
             panel.loglog(f[1:], psd[1:], lw=0.8, label=case.name)
     for panel, axis in zip(axes, "yz"):
@@ -41,25 +43,76 @@ def _psd_plot(cases, rows, output):
     save_figure(figure, output / "comparison_psd.png")
 
 
-def _index_plot(rows, parameter_keys, output):
-    numeric = [key for key in parameter_keys
-               if key != "seed" and all(isinstance(r.get(key), (int, float)) for r in rows)]
-    if not numeric:
+# the panels of the index plot: (row key, label, scale to the shown unit, shown unit, comfort scale or None)
+_INDEX_PANELS = (("N_MV", "N_MV (EN 12299)", 1.0, "", N_SCALE), ("N_VD", "N_VD (EN 12299)", 1.0, "", N_SCALE),
+                 ("Wz_vertical", "Wz vertical (Sperling)", 1.0, "", WZ_SCALE),
+                 ("Wz_lateral", "Wz lateral (Sperling)", 1.0, "", WZ_SCALE),
+                 ("y_over_q_2m_p99_85", "(Y/Q)2m P99.85", 1.0, "", None),
+                 ("sum_y_2m_p99_85_n", "(ΣY)2m P99.85", 1e-3, "kN", None))
+
+
+def _bands(panel, scale, top):
+    """A comfort scale's class bounds below ``top`` as dotted lines, each class's word at its foot."""
+    lower = 0.0
+    for bound, word in scale:
+        if lower >= top:
+            break
+        panel.text(1.0, lower, f" {word}", transform=panel.get_yaxis_transform(), fontsize="xx-small",
+                   va="bottom", ha="right", color="0.35")
+        if math.isfinite(bound) and bound < top:
+            panel.axhline(bound, color="0.5", lw=0.7, ls=":")
+        lower = bound
+
+
+def _index_plot(rows, columns, output):
+    """Each comfort index and EN 14363 quantity against the first swept numeric value (else a variant's): a line per
+    combination of the other changed values; with seeds, each seed a dot and the mean with +-1 standard
+    deviation; comfort class bounds dotted, EN 14363 limits red."""
+    plotted = sorted([column for column in columns if column.numeric and column.key != "seed"
+                      and len(set(column.values.values())) > 1], key=lambda column: not column.swept)
+    if not plotted:
         return False
-    key = numeric[0]
-    figure = Figure(figsize=(12, 4))
-    axes = figure.subplots(1, 3)
-    for panel, index in zip(axes, ("N_MV", "Wz_vertical", "Wz_lateral")):
-        x = np.array([r[key] for r in rows], dtype=float)
-        y = np.array([r[index] for r in rows], dtype=float)
-        panel.plot(x, y, "o", alpha=0.7, label="cases (seeds scatter)")
-        for value in sorted(set(x)):
-            mean = np.nanmean(y[x == value])
-            panel.plot([value], [mean], "k_", markersize=18)
-        panel.set_xlabel(f"{key} (SI units)")
-        panel.set_ylabel(f"{index} [-] (worst measuring point)")
-        panel.grid(True, alpha=0.4)
-    axes[0].legend(fontsize="small")
+    x_column, others = plotted[0], [column for column in columns if column is not plotted[0] and column.key != "seed"]
+    several_variants = len({row["variant"] for row in rows}) > 1
+    groups: dict = {}
+    for row in rows:
+        parts = [row["variant"]] if several_variants else []
+        parts += [f"{column.key.rsplit('.', 1)[-1]} {row[column.title]} {column.unit}".strip()
+                  for column in others if column.title in row]
+        groups.setdefault(", ".join(parts), []).append(row)
+    figure = Figure(figsize=(13, 7.5))
+    axes = figure.subplots(2, 3).ravel()
+    for panel, (key, label, scale, unit, comfort_scale) in zip(axes, _INDEX_PANELS):
+        top = 0.0
+        for name, members in groups.items():
+            finished = [row for row in members if str(row["status"]).startswith("ok") and x_column.title in row]
+            x = np.array([row[x_column.title] for row in finished], dtype=float)
+            y = np.array([row.get(key, math.nan) for row in finished], dtype=float) * scale
+            if not np.any(np.isfinite(y)):
+                continue
+            top = max(top, float(np.nanmax(y)))
+            values = sorted(set(x))
+            means = [np.nanmean(y[x == value]) for value in values]
+            spreads = [np.nanstd(y[x == value], ddof=1) if np.sum(x == value) > 1 else 0.0 for value in values]
+            line = panel.errorbar(values, means, yerr=spreads, marker="o", ms=4, capsize=3, lw=1.0, label=name or None)
+            if len(x) > len(values):  # seeds: every one of them
+                panel.plot(x, y, ".", color=line[0].get_color(), alpha=0.4, ms=4)
+        limits = [row.get("limits", {}).get(key) for row in rows if row.get("limits", {}).get(key) is not None]
+        if limits:
+            limit = min(limits) * scale
+            panel.axhline(limit, color="tab:red", lw=1.2, ls="--")
+            panel.text(0.0, limit, " EN 14363 limit", transform=panel.get_yaxis_transform(), color="tab:red",
+                       fontsize="x-small", va="bottom")
+            top = max(top, limit)
+        if comfort_scale is not None and top > 0:
+            _bands(panel, comfort_scale, 1.15 * top)
+        panel.set_ylim(bottom=0.0, top=1.15 * top if top > 0 else None)
+        panel.set_ylabel(f"{label} [{unit or '-'}]")
+        panel.set_xlabel(x_column.title)
+        panel.grid(True, alpha=0.3)
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize="x-small")
+    figure.suptitle("Results against the swept value (worst measuring point or wheel); bars ±1 s.d. over seeds")
     figure.tight_layout()
     save_figure(figure, output / "comparison_indices.png")
     return True
@@ -84,16 +137,19 @@ def _air_spring_plot(curves, output):
     return True
 
 
-def write_comparison(cases, rows, parameter_keys, output, study_path=None, air_springs=None):
-    """comparison.html and its plots from the study's rows; ``air_springs`` is {name: (frequency Hz, K_dyn N/m,
-    loss angle deg)} of the variants' air springs on the rig (railsim.jobs.compare runs them; none: no panel)."""
+def write_comparison(cases, rows, columns, output, study_path=None, air_springs=None, seeds=None):
+    """comparison.html and its plots from the study's rows. ``columns``: the changed values
+    (railsim.jobs.compare.ParameterColumn), shown after the case; ``air_springs`` is {name: (frequency Hz,
+    K_dyn N/m, loss angle deg)} of the variants' air springs on the rig (railsim.jobs.compare runs them;
+    none: no panel); ``seeds``: (header, rows) of the statistics over seeds (compare.seed_statistics)."""
     from railsim.report import page
     from railsim.results import software_versions
 
     images = []
     _psd_plot(cases, rows, output)
     images.append("comparison_psd.png")
-    if _index_plot(rows, parameter_keys, output):
+    parameter_keys = [column.title for column in columns]
+    if _index_plot(rows, columns, output):
         images.append("comparison_indices.png")
     if _air_spring_plot(air_springs, output):
         images.append("comparison_air_springs.png")
@@ -140,12 +196,26 @@ def write_comparison(cases, rows, parameter_keys, output, study_path=None, air_s
                                            "EN 14363 quantities (docs/safety.md): green within the limit, red over "
                                            "it; dQ/Q0 is information only. Each case name links to its own run "
                                            "report."), table)
+    if seeds and seeds[1]:
+        header_seeds, seed_rows = seeds
+        shown = [h for h in header_seeds if not h.endswith(("_min", "_max"))]
+        report.section("Over the seeds", page.paragraph(
+            "Each case's results over its irregularity seeds: mean and sample standard deviation (min and max "
+            "too in comparison_seeds.csv); EN 14363 forces in kN."),
+            page.table([title(h.rsplit("_", 1)[0]) + f" {h.rsplit('_', 1)[1]}" if h.endswith(("_mean", "_std"))
+                        else h for h in shown],
+                       [[cell(scaled(value, h.rsplit("_", 1)[0]) if h.endswith(("_mean", "_std")) else value, {}, h)
+                         for h, value in zip(header_seeds, line) if h in shown] for line in seed_rows]))
     captions = {"comparison_psd.png": ("Floor acceleration spectra per case",
                                        "Welch PSDs of the centre floor's lateral and vertical accelerations "
                                        "[(m/s²)²/Hz] against frequency [Hz], one line per case."),
                 "comparison_indices.png": ("Comfort indices across the cases",
-                                           "N_MV, Wz vertical and Wz lateral (worst point) against the first numeric "
-                                           "parameter; dots the cases, bars the mean over seeds."),
+                                           "N_MV, N_VD, Wz (worst floor point) and the EN 14363 (Y/Q)2m and "
+                                           "(ΣY)2m (worst wheel, wheelset) against the first swept value, a line "
+                                           "per combination of the other changed values; with seeds the mean, "
+                                           "±1 standard deviation and each seed as a dot. Dotted: the comfort "
+                                           "classes (EN 12299 scale for N, Sperling for Wz); red dashed: the "
+                                           "EN 14363 limit."),
                 "comparison_air_springs.png": ("Air springs of the variants",
                                                "Dynamic stiffness K_dyn [N/mm] and loss angle [deg] of each variant's "
                                                "air spring on the virtual rig (±10 mm) against frequency [Hz].")}

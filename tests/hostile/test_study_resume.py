@@ -144,7 +144,7 @@ def test_values_that_differ_in_the_fifth_digit_get_their_own_folders(tmp_path):
 
 
 def test_values_that_a_folder_name_cannot_hold_carry_a_digest(tmp_path):
-    cases = expand_cases(study(tmp_path, sweep("['30 m/s', '30m/s', '108 km/h', '-30 m/s']")))
+    cases = expand_cases(study(tmp_path, sweep("['30 m/s', '30m/s', '108 km/h', '+31 m/s']")))
     names = [case.name for case in cases]
     assert len(set(names)) == 4 and all("~" in name for name in names)
     assert names[0].startswith("base__speed-30ms~") and names[1].startswith("base__speed-30ms~")
