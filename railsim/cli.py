@@ -278,8 +278,16 @@ def _run(arguments) -> int:
               f"{assessment['zone']['end_m']:.0f} m):")
         lines, failing = format_verdicts(assessment)
         _say("\n".join(lines))
+        if assessment.get("verdict_withheld"):
+            _say(f"  NO VERDICT: {assessment['verdict_withheld']}")
         if failing:
             _say(f"  LIMITS EXCEEDED: {', '.join(failing)}")
+        curve = assessment["zone"].get("curve_length_m")
+        if curve:
+            _say(f"  quasi-static values (P50) over {curve:.0f} m of curve body: wheel, Yqst, Qqst, (Y/Q)qst")
+            for wheel, values in assessment["per_wheel"].items():
+                _say(f"    {wheel:<18} {values['y_qst_n'] / 1e3:7.1f} kN {values['q_qst_n'] / 1e3:7.1f} kN "
+                     f"{values['y_over_q_qst']:7.3f}")
     elif "safety" in summary:
         _say(f"  running safety not assessed: {summary['safety'].get('error')}")
     if "comfort_note" in summary:
@@ -293,13 +301,13 @@ def _run(arguments) -> int:
         from railsim import interrupt
 
         if not interrupt.requested():  # an interrupt gets main's one line and exit 130
-            from railsim.outputs import STOP_ADVICE, stop_kind
+            from railsim.stops import STOPS
 
-            kind = stop_kind(summary["message"])
-            advice = STOP_ADVICE.get(kind)
-            log.error(f"stopped early by {kind}: {summary['message']}" + (f" ({advice})" if advice else "")
-                      + f"; the results up to there are in {arguments.output}/, marked incomplete "
-                      "(summary.json: complete false)")
+            stop = summary.get("stop") or {}
+            advice = STOPS[stop["code"]].advice if stop.get("code") in STOPS else None
+            log.error(f"stopped early by {stop.get('kind', 'an unknown cause')}: {summary['message']}"
+                      + (f" ({advice})" if advice else "") + f"; the results up to there are in "
+                      f"{arguments.output}/, marked incomplete (summary.json: complete false)")
         return 1
     return 0
 

@@ -10,7 +10,6 @@
   anything is written, leaves the folder as it was. Every command's summary is ``summary.json``
   (``SUMMARY_NAME``), so a folder holds one command's results: a folder whose summary.json is
   another command's is refused before anything is written (``check_summary_owner``).
-* ``stop_kind``: what stopped a run early, in one word (divergence, derailment, ...).
 
 Must not import Exudyn (the model is only read through its attributes).
 """
@@ -21,7 +20,6 @@ import contextlib
 import difflib
 import fnmatch
 import logging
-import re
 from pathlib import Path
 
 from railsim.config import InputError
@@ -29,7 +27,6 @@ from railsim.config import InputError
 log = logging.getLogger("railsim.outputs")
 
 CHANNELS_KEY = "scenario.output.channels"
-PLAUSIBLE_BUMP_STOP_MM = 1000.0  # a bump stop pressed further than this is a blown-up solution
 LOG_NAME = "{command}.log"  # the command's log (every level, third-party warnings too) in its folder
 
 
@@ -103,37 +100,6 @@ def locate_channel_error(error: ChannelPatternError, path, overrides=()) -> Chan
     return error.located(where)
 
 
-# ------------------------------------------------------------------ why a run stopped
-
-
-def stop_kind(message: str | None) -> str:
-    """One word for what ended a run: completed, divergence, derailment, interrupted, bump stop, solver failure."""
-    text = (message or "").strip().lower()
-    if not text or text == "completed":
-        return "completed"
-    if text.startswith("interrupted"):
-        return "interrupted"
-    if "diverged" in text:
-        return "divergence"
-    if text.startswith("derailment"):
-        return "derailment"
-    if "bump stop" in text:
-        # a bump stop pressed a metre or more (or by a non-number) is a solution that blew up, not a load
-        pressed = re.search(r"pressed (\d+(?:\.\d*)?(?:e[+-]?\d+)?) mm", text)
-        if pressed is None or float(pressed.group(1)) >= PLAUSIBLE_BUMP_STOP_MM:
-            return "divergence"
-        return "bump stop beyond its table"
-    return "solver failure"
-
-
-STOP_ADVICE = {
-    "divergence": "a numerical blow-up, not a derailment; lower scenario.solver.step or check the parameters",
-    "derailment": "the vehicle left the track (wheel lift or flange climbing); the physics, not the solver",
-    "bump stop beyond its table": "extend the bump-stop table or check the lateral loading",
-    "solver failure": "the integrator gave up; see the message",
-}
-
-
 # ------------------------------------------------------------------ output folders
 
 # Every command's machine-readable summary, at the top of its results folder (railsim modes: in each variant's
@@ -147,8 +113,8 @@ _LOG = ("{command}.log",)
 COMMAND_OUTPUTS = {
     "run": (SUMMARY_NAME, "timeseries.h5", "scenario.resolved.yaml", "report.html", "floor_accelerations_*.csv",
             "floor_accelerations.png", "floor_psd.png", "air_springs.png", "wheelsets.png"),
-    "compare": (SUMMARY_NAME, "comparison.csv", "comparison.html", "comparison_psd.png", "comparison_indices.png",
-                "comparison_air_springs.png"),
+    "compare": (SUMMARY_NAME, "comparison.csv", "comparison_seeds.csv", "comparison.html", "comparison_psd.png",
+                "comparison_indices.png", "comparison_air_springs.png"),
     "rig": ("rig.csv", "rig.png", "hysteresis.png", "hysteresis.csv", SUMMARY_NAME, "spec.resolved.yaml",
             "rig_report.html"),
     "fit": (SUMMARY_NAME, "fitted_air_spring.yaml", "fit.csv", "fit.png", "spec.resolved.yaml", "fit_report.html"),

@@ -20,7 +20,7 @@ from tqdm.auto import tqdm
 
 from railsim import _native as native
 from railsim import channels as catalogue
-from railsim import comfort, interrupt, results, safety
+from railsim import comfort, interrupt, results, safety, stops
 from railsim.channels import put
 from railsim.config import load_variants, to_plain
 from railsim.config.build import (
@@ -38,7 +38,7 @@ from railsim.vehicle import elements as el
 from railsim.vehicle import kernel as vk
 from railsim.vehicle import stepping
 from railsim.vehicle.assembly import build_vehicle
-from railsim.vehicle.compiled import stop_message as compiled_stop_message
+from railsim.vehicle.compiled import kernel_stop
 from railsim.vehicle.kernel import speed_holder_force
 from railsim.vehicle.parameters import GRAVITY, VehicleParameters
 from railsim.wheelrail.elastic import ContactModel
@@ -85,6 +85,7 @@ class RunResult:
     # the processed signals behind the verdicts, for plots: EN 14363's (safety.en14363 series) and EN 12299's
     # continuous comfort per floor point
     plot_series: dict | None = None
+    stop: stops.Stop | None = None  # what stopped the run early (None: complete)
 
 
 def step_choice(scenario: ScenarioInput, params: VehicleParameters, model_contact: ContactModel,
@@ -211,7 +212,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
     bar = tqdm(total=round(scenario.run_time, 3), unit="s sim", disable=None if progress else True, leave=False,
                bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} s simulated [{elapsed}<{remaining}, {postfix}]")
     wheels_count = 2 * len(model.wheelsets)
-    state: dict[str, Any] = {"next": 0.0, "stop": "", "shown": 0.0}
+    state: dict[str, Any] = {"next": 0.0, "stop": None, "shown": 0.0}  # stop: a stops.Stop, or None
     window = max(1, int(round(2.0 / (scenario.speed * step))))  # steps over 2 m of track
     if kernel is not None:
         kernel.prepare(0.0, step, period, steps, window, Y_OVER_Q_DERAILMENT, DIVERGED_FORCE, ring=True)
@@ -231,25 +232,31 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
 
     checks = {"counters": np.zeros(2 * wheels_count), "status": np.zeros(vk.STATUS_SIZE)}
 
-    def readable_checks(mbs_, t) -> str:
+    element_names = [element.name for element in model.suspension]  # the kernel's elements, in its order
+    item_names = {item: name for name, item in model.items.items()}  # the readable path's connectors
+
+    def readable_checks(mbs_, t) -> stops.Stop | None:
         """The readable path's running checks: the wheels' (the kernel's own wheel_checks) every step, the
-        carbody and the bump stops at the output instants."""
+        carbody and the bump stops (as the kernel's) at the output instants."""
         record(mbs_, t)
         vk.wheel_checks(wheel_records[-1], checks["counters"], checks["status"], t, window, Y_OVER_Q_DERAILMENT,
                         DIVERGED_FORCE)
         if checks["status"][vk.CODE]:
-            return compiled_stop_message(checks["status"], Y_OVER_Q_DERAILMENT, DIVERGED_FORCE)
+            return kernel_stop(checks["status"], {vk.Y_OVER_Q_LIMIT: Y_OVER_Q_DERAILMENT,
+                                                  vk.DIVERGED_FORCE: DIVERGED_FORCE})
         if t + 1e-12 < state["next"]:
-            return ""
+            return None
         state["next"] += period
         if not np.all(np.isfinite(mbs_.GetNodeOutput(model.carbody["node"], _OVT.Position))):
-            return f"the solution diverged (NaN) at t = {t:.3f} s"
+            return stops.Stop("not_finite", t, "carbody")
         for item, limit, axis in model.bump_stops:
-            deflection = mbs_.GetObjectOutput(item, _OVT.DisplacementLocal)[axis]
+            deflection = float(mbs_.GetObjectOutput(item, _OVT.DisplacementLocal)[axis])
+            if not math.isfinite(deflection) or abs(deflection) > 1.0:  # a blown-up state, not a pressed stop
+                return stops.Stop("deflection_diverged", t, item_names.get(item),
+                                  deflection if math.isfinite(deflection) else None)
             if abs(deflection) > limit:
-                return (f"a bump stop is pressed {abs(deflection) * 1e3:.1f} mm, beyond its last tabulated point, "
-                        f"at t = {t:.3f} s")
-        return ""
+                return stops.Stop("bump_stop_beyond", t, item_names.get(item), deflection, limit)
+        return None
 
     def progress_and_interrupt(t) -> bool:
         """Every DRAIN_PERIOD of simulated time (or every step on the readable path): the kernel's records,
@@ -257,7 +264,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         if kernel is not None:
             kernel.drain()
         if interrupt.requested():
-            state["stop"] = f"interrupted ({interrupt.signal_name()}) at t = {t:.3f} s"
+            state["stop"] = stops.Stop("interrupted", t, None, interrupt.signal_name())
             return False
         if t - state["shown"] >= 0.1:
             elapsed = time.perf_counter() - started
@@ -271,7 +278,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         if kernel is not None and kernel.status[0]:
             return False
         state["stop"] = readable_checks(mbs_, t - step)
-        return not state["stop"] and progress_and_interrupt(t)
+        return state["stop"] is None and progress_and_interrupt(t)
 
     if compiled_contact:  # no Python on the steps between: the kernel's flag, and a callback every DRAIN_PERIOD
         assert kernel is not None
@@ -294,15 +301,18 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         with interrupt.polled():  # a first Ctrl-C or SIGTERM only asks the pre-step to stop the solver
             ok = mbs.SolveDynamic(settings, solverType=solver)
     except Exception as error:  # Exudyn raises on solver failure: keep what there is
-        ok, state["stop"] = False, state["stop"] or f"solver failure: {error}"
+        ok = False
+        if state["stop"] is None:
+            state["stop"] = stops.Stop("solver_failure", float(mbs.systemData.GetTime()), None, str(error))
     bar.close()
     wall = time.perf_counter() - solver_start
-    if kernel is not None and not state["stop"]:
-        state["stop"] = kernel.stop_message()
-    if not ok and not state["stop"]:
-        state["stop"] = "the solver stopped before the end"
     end = float(mbs.systemData.GetTime())
-    if state["stop"] and not state["stop"].startswith("solver failure"):
+    if kernel is not None and state["stop"] is None:
+        state["stop"] = kernel.stop(element_names)
+    if not ok and state["stop"] is None:
+        state["stop"] = stops.Stop("solver_stopped", end)
+    stop: stops.Stop | None = state["stop"]
+    if stop is not None and stop.code != "solver_failure":
         # the pre-step refused the step to `end`: the state is still that of the step before
         end -= step
     if kernel is not None:  # the state itself at the end time (the solver's last evaluation there was a prediction)
@@ -310,7 +320,7 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         kernel.drain(final=True)
         if compiled_contact:
             wheel_records = kernel.recorded_wheels(end)
-    elif not state["stop"] and (not wheel_records or end > wheel_records[-1][0] + 0.5 * step):
+    elif stop is None and (not wheel_records or end > wheel_records[-1][0] + 0.5 * step):
         record(mbs, end)
     channels, units, solver_rate = _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
     simulated = float(channels["time_s"][-1]) if len(channels["time_s"]) else 0.0
@@ -319,9 +329,15 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
                        zone_start_m=fade_start + FADE_IN_LENGTH - (x0 - rear), plot_series=plot_series)
     summary["solver"] = stepping_info
     summary["track_model"] = _track_summary(model, scenario)
-    summary["complete"] = not state["stop"]
-    summary["message"] = state["stop"] or "completed"
-    return RunResult(channels, units, summary, not state["stop"], state["stop"], model, plot_series or None)
+    assessment = (summary.get("safety") or {}).get("en14363")
+    if assessment and stop is not None:  # EN 14363 judges whole test runs: no verdict on a part of one
+        safety.withhold_verdicts(assessment, f"the run stopped early ({stops.message(stop)}); verdicts need "
+                                             "the whole run")
+    summary["complete"] = stop is None
+    summary["message"] = stops.message(stop)  # the line for people (and for folders before ``stop``)
+    summary["stop"] = None if stop is None else stop.as_summary()
+    return RunResult(channels, units, summary, stop is None, "" if stop is None else stop.message(), model,
+                     plot_series or None, stop)
 
 
 def _track_summary(model, scenario) -> dict:
@@ -553,6 +569,10 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         "speed_mps": scenario.speed,
         "vehicle_weight_n": params.unit_weight,
         "irregularity_seed": irregularities.seed if irregularities is not None else None,
+        # the one zone comfort is evaluated over, here and by `railsim comfort RUN` (jobs/comfort.py)
+        "evaluation_zone": {"start_m": zone_start_m, "start_s": zone_start_m / scenario.speed,
+                            "rule": "from where the rear wheelset has passed the end of the irregularities' "
+                                    f"{FADE_IN_LENGTH:g} m fade-in"},
     }
     q_columns = [f"wheelset{k}_{side}_Q_n" for k in range(1, len(params.unit_wheelset_positions) + 1)
                  for side in ("left", "right")]
@@ -567,7 +587,7 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         key = f"floor_{name}_a"
         if f"{key}x_mps2" not in channels:
             continue
-        first = min(int(round(zone_start_m / scenario.speed * rate)), len(channels[f"{key}x_mps2"]))
+        first = comfort.zone_first_sample(zone_start_m / scenario.speed, rate, len(channels[f"{key}x_mps2"]))
         if (len(channels[f"{key}x_mps2"]) - first) / rate < comfort.BLOCK_S:
             summary["comfort_note"] = (f"comfort not evaluated: {(len(channels[f'{key}x_mps2']) - first) / rate:.1f} s "
                                        f"after the fade-in, less than one {comfort.BLOCK_S:g} s block")
@@ -588,17 +608,60 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         wheels = q.shape[1]
         distance = scenario.speed * (solver_rate["time_s"] - solver_rate["time_s"][0])
         names = [f"wheelset{k // 2 + 1}_{'left' if k % 2 == 0 else 'right'}" for k in range(wheels)]
+        bodies = curve_bodies(build_geometry(scenario.track)) if any(
+            segment.type == "curve" for segment in scenario.track.segments or []) else []
+        curve = None
+        if bodies and "track_arc_length_m" in channels:  # the quasi-static values over the curve body alone
+            arc = np.interp(solver_rate["time_s"], channels["time_s"], channels["track_arc_length_m"])
+            curve = curve_body_mask(bodies, arc, params.unit_wheelset_positions)
+            if not np.any(curve):
+                summary["quasi_static_note"] = "no quasi-static values: the car never ran wholly in the curve body"
+                curve = None
         try:
             result = safety.en14363(solver_rate["time_s"], distance, solver_rate["Y"], q,
                                     np.repeat(params.static_wheel_loads(), 2), names,
                                     [f"wheelset{k + 1}" for k in range(wheels // 2)],
                                     zone_start_m=min(zone_start_m, 0.5 * float(distance[-1])),
-                                    speed_kmh=scenario.speed * 3.6, series=plot_series)
+                                    curve_mask=curve, speed_kmh=scenario.speed * 3.6, series=plot_series)
+            if curve is not None:
+                result["zone"]["curve_bodies"] = [{"start_m": a, "end_m": b} for a, b in bodies]
             summary["safety"] = {"en14363": result, "raw_q_min_n": float(np.min(q)),
                                  "raw_q_max_n": float(np.max(q))}
         except ValueError as error:
             summary["safety"] = {"en14363": None, "error": str(error)}
     return summary
+
+
+def curve_bodies(geometry) -> list:
+    """(start, end) arc lengths, m, of the constant-radius parts of a track (its "curve" segments; the
+    transitions are not part of them)."""
+    return [(float(start), float(start + segment.length)) for start, segment in zip(geometry.start, geometry.segments)
+            if segment.kind == "curve"]
+
+
+def curve_body_mask(bodies, carbody_arc_m, wheelset_offsets_m) -> np.ndarray:
+    """True where every wheelset of the car is inside one constant-radius curve body.
+
+    Parameters
+    ----------
+    bodies : list of (float, float)
+        Start and end arc length of each curve body, m (:func:`curve_bodies`).
+    carbody_arc_m : (samples,) array
+        Arc length of the (front) carbody's centre, m.
+    wheelset_offsets_m : sequence of float
+        Wheelset positions along the track from that centre, m (front positive).
+
+    Returns
+    -------
+    (samples,) bool array
+        The samples over which EN 14363's quasi-static values are taken.
+    """
+    arc = np.asarray(carbody_arc_m, dtype=float)
+    rear, front = arc + min(wheelset_offsets_m), arc + max(wheelset_offsets_m)
+    mask = np.zeros(arc.shape, dtype=bool)
+    for start, end in bodies:
+        mask |= (rear >= start) & (front <= end)
+    return mask
 
 
 def floor_points(channels) -> list:

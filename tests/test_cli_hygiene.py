@@ -13,6 +13,7 @@ import pytest
 
 from railsim import outputs
 from railsim.cli import main
+from railsim.stops import Stop
 from tests.conftest import ROOT
 
 SCENARIO = ROOT / "examples" / "irico_dmu_tangent_fra5.yaml"
@@ -31,7 +32,7 @@ def one_line(text: str) -> str:
 
 def test_a_channel_pattern_matching_nothing_is_bad_input_before_the_solve(tmp_path, capsys):
     out = tmp_path / "run"
-    code = main(["run", str(SCENARIO), "-o", str(out), "--no-progress", "--set", "scenario.duration=2", "--set",
+    code = main(["run", str(SCENARIO), "-o", str(out), "--no-progress", "--set", "scenario.duration=2 s", "--set",
                  'scenario.output.channels=["floor_centre_az_mps2", "floor_center_*"]'])
     assert code == 2
     line = one_line(capsys.readouterr().err)
@@ -108,24 +109,6 @@ def test_the_model_lists_the_channels_a_run_records():
 # ------------------------------------------------------------------ why a run stopped
 
 
-@pytest.mark.parametrize("message, kind", [
-    ("completed", "completed"), ("", "completed"),
-    ("the solution diverged (NaN) at t = 0.010 s", "divergence"),
-    ("the solution diverged (a wheel-rail force above 50 MN) at t = 3.000 s", "divergence"),
-    ("derailment: a wheel lifted off for 2 m at t = 1.690 s", "derailment"),
-    ("derailment: Y/Q above 1.2 for 2 m (flange climbing) at t = 2.000 s", "derailment"),
-    ("interrupted (SIGINT) at t = 1.000 s", "interrupted"),
-    ("a lateral bump stop is pressed 70.0 mm, beyond its last tabulated point (60 mm), at t = 3.000 s",
-     "bump stop beyond its table"),
-    # the compiled kernel may meet a blown-up state first at a bump stop: no bump stop moves a metre
-    ("a bump stop is pressed 2360054404361.3 mm, beyond its last tabulated point, at t = 0.005 s", "divergence"),
-    ("a bump stop is pressed nan mm, beyond its last tabulated point, at t = 0.005 s", "divergence"),
-    ("a bump stop is pressed 72.5 mm, beyond its last tabulated point, at t = 3.000 s", "bump stop beyond its table"),
-    ("solver failure: Newton did not converge", "solver failure")])
-def test_stop_kinds(message, kind):
-    assert outputs.stop_kind(message) == kind
-
-
 def error_line(text: str, command: str = "run") -> str:
     """The one error line of a command that ran (notices such as "step lowered ..." may come before it)."""
     assert "Traceback" not in text
@@ -148,7 +131,7 @@ def test_a_numerical_blow_up_is_reported_as_divergence(tmp_path, capsys):
     # a primary suspension of 10 GN/m is far past what the step (chosen from the contact and the track)
     # can integrate: RK44 blows up within milliseconds
     code, captured, summary, attributes, report = _stopped_run(
-        tmp_path, capsys, SCENARIO, ["--set", "scenario.duration=2", "--set",
+        tmp_path, capsys, SCENARIO, ["--set", "scenario.duration=2 s", "--set",
                                      "scenario.vehicle.primary.stiffness=[1e10, 1e10, 1e10]"])
     assert code == 1
     line = error_line(captured.err)
@@ -157,7 +140,11 @@ def test_a_numerical_blow_up_is_reported_as_divergence(tmp_path, capsys):
     assert line.startswith("railsim run: stopped early by divergence: ")
     assert "not a derailment" in line and "marked incomplete" in line
     assert "by derailment" not in line and not line.split("by divergence: ")[1].startswith("derailment")
-    assert summary["complete"] is False and outputs.stop_kind(summary["message"]) == "divergence"
+    # the kind is data (railsim/stops.py), not parsed from the message; the message is the stop's own line
+    assert summary["complete"] is False and summary["stop"]["kind"] == "divergence"
+    assert summary["stop"]["code"] in ("not_finite", "force_diverged", "deflection_diverged")
+    assert summary["message"] == summary["stop"]["message"]
+    assert line.startswith(f"railsim run: stopped early by divergence: {summary['message']} (")
     assert summary["simulated_time_s"] < 0.5
     assert bool(attributes["complete"]) is False and str(attributes["message"]) == summary["message"]
     assert "INCOMPLETE: divergence" in report
@@ -187,6 +174,11 @@ def test_a_derailment_is_reported_as_derailment(tmp_path, capsys):
     assert line.startswith("railsim run: stopped early by derailment: derailment:")
     assert "diverged" not in line
     assert summary["complete"] is False and summary["message"].startswith("derailment")
+    stop = summary["stop"]
+    assert stop["kind"] == "derailment" and stop["code"] in ("wheel_lift", "flange_climb")
+    assert stop["where"].startswith("wheelset") and stop["time"] <= summary["simulated_time_s"] + 1e-9
+    # the kernel's derailment, rendered from its data (railsim/stops.py), is the summary's message
+    assert summary["message"] == stop["message"] == Stop.from_summary(stop).message() and stop["where"] in line
     assert 0.5 < summary["simulated_time_s"] < 6.0
     assert bool(attributes["complete"]) is False
     assert "INCOMPLETE: derailment" in report
@@ -220,11 +212,11 @@ def test_a_rerun_removes_its_own_old_outputs_only(tmp_path, capsys):
 def test_a_rerun_of_another_vehicle_leaves_no_plot_of_the_first(tmp_path, capsys):
     # the IRICo car has air springs, BM1 has not: after BM1 into the IRICo folder, no air_springs.png
     out = tmp_path / "run"
-    assert main(["run", str(SCENARIO), "-o", str(out), "--no-progress", "--set", "scenario.duration=2"]) == 0
+    assert main(["run", str(SCENARIO), "-o", str(out), "--no-progress", "--set", "scenario.duration=2 s"]) == 0
     assert (out / "air_springs.png").exists()
     capsys.readouterr()
     assert main(["run", str(ROOT / "examples" / "bm1_tangent_ore_low.yaml"), "-o", str(out), "--no-progress",
-                 "--set", "scenario.duration=2"]) == 0
+                 "--set", "scenario.duration=2 s"]) == 0
     assert "removed" in capsys.readouterr().err
     assert not (out / "air_springs.png").exists()
     report = (out / "report.html").read_text()

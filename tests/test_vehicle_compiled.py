@@ -173,7 +173,10 @@ def test_kernel_stops_on_a_lifted_wheel(fra5):
     mbs.SetPreStepUserFunction(lambda mbs_, t: not k.status[0])
     mbs.SolveDynamic(solver_settings(0.02, 200, 1e-3), solverType=exu.DynamicSolverType.RK44)
     assert int(k.status[vk.CODE]) == vk.WHEEL_LIFT
-    assert k.stop_message().startswith("derailment: a wheel lifted off")
+    stop = k.stop()
+    assert stop is not None and stop.code == "wheel_lift" and stop.kind == "derailment"
+    assert stop.where == "wheelset1_left" or stop.where == "wheelset1_right"
+    assert stop.message().startswith("derailment: a wheel lifted off")
     assert float(mbs.systemData.GetTime()) < 0.02
 
 

@@ -242,30 +242,53 @@ def _safety(summary) -> str:
         label, scale, unit, _ = _LABELS.get(key, (key, 1.0, "", ""))
         unit = unit.strip()
         limit = assessment.get("limits", {}).get(key)
-        ok = assessment.get("within_limits", {}).get(key)
-        verdict = "information (no running limit)" if limit is None else ("PASS" if ok else "FAIL: limit exceeded")
+        judged = assessment.get("within_limits")  # None: the verdicts are withheld (verdict_withheld says why)
+        ok = (judged or {}).get(key)
+        if limit is None:
+            verdict = "information (no running limit)"
+        elif judged is None:
+            verdict = "no verdict"
+        else:
+            verdict = "PASS" if ok else "FAIL: limit exceeded"
         rows.append(([label, page.Cell(page.number(quantity["value"] * scale, 4, unit), numeric=True),
                       page.Cell("–" if limit is None else page.number(limit * scale, 4, unit), numeric=True),
-                      quantity.get("where") or "–", verdict], None if limit is None else bool(ok)))
+                      quantity.get("where") or "–", verdict], None if limit is None or judged is None else bool(ok)))
     zone = assessment.get("zone") or {}
     lead = (f"EN 14363:2016 normal measuring method applied to the simulated forces over {zone.get('start_m', 0):.0f}–"
             f"{zone.get('end_m', 0):.0f} m (after the fade-in of the irregularities); limits and sources in "
             "docs/safety.md. Green: within the limit; red: over it.")
-    return page.paragraph(lead) + page.table(["quantity", "value", "limit", "where", "verdict"], rows)
+    parts = [page.paragraph(lead)]
+    if assessment.get("verdict_withheld"):
+        parts.append(page.paragraph(f"No verdict: {assessment['verdict_withheld']}. The values are shown for "
+                                    "information.", "warning"))
+    parts.append(page.table(["quantity", "value", "limit", "where", "verdict"], rows))
+    if zone.get("curve_length_m"):
+        wheels = [[name, page.Cell(page.number(values["y_qst_n"] / 1e3, 4, "kN"), numeric=True),
+                   page.Cell(page.number(values["q_qst_n"] / 1e3, 4, "kN"), numeric=True),
+                   page.Cell(page.number(values["y_over_q_qst"], 3, ""), numeric=True)]
+                  for name, values in assessment.get("per_wheel", {}).items() if "y_qst_n" in values]
+        parts.append(page.paragraph(f"Quasi-static values per wheel: the P50 of the 20 Hz low-passed signal over the "
+                                    f"{zone['curve_length_m']:.0f} m the whole car ran in the constant-radius curve "
+                                    "body (transitions left out); EN 14363:2016 7.5/7.6, limits Yqst 60 kN, "
+                                    "Qqst 145 kN (on the worst wheel above). Y in the track plane, positive to the "
+                                    "left."))
+        parts.append(page.table(["wheel", "Yqst", "Qqst", "(Y/Q)qst"], [(row, None) for row in wheels]))
+    return "".join(parts)
 
 
 def _page(result, summary, output, images) -> None:
-    from railsim.outputs import stop_kind
+    from railsim.stops import kind_of
 
     complete = bool(summary.get("complete", result.complete))
     report = page.Report("railsim run", "railsim run: vehicle on track",
                          subtitle=_subtitle(summary, _resolved(result, output)), complete=complete,
-                         state="complete" if complete else f"INCOMPLETE: {stop_kind(result.message)}",
+                         state="complete" if complete else f"INCOMPLETE: {kind_of(summary)}",
                          software=summary.get("software"))
     report.section("Inputs", _inputs(summary, _resolved(result, output)))
     factor = summary.get("real_time_factor")
-    outcome = [("state", "complete" if complete else f"stopped early ({stop_kind(result.message)})"),
+    outcome = [("state", "complete" if complete else f"stopped early ({kind_of(summary)})"),
                ("message", result.message or summary.get("message")),
+               ("stopped at", (summary.get("stop") or {}).get("where")),
                ("simulated", f"{summary.get('simulated_time_s', 0):.2f} s"),
                ("wall time", f"{summary.get('wall_time_s', 0):.1f} s"),
                ("real-time factor", None if not factor else f"{factor:.2f}")]

@@ -23,6 +23,7 @@ from railsim import _native as native
 from railsim._native.views import Directory
 from railsim.airspring import circuit as air_circuit
 from railsim.airspring import kernel as air
+from railsim.stops import Stop
 from railsim.vehicle import elements as el
 from railsim.vehicle import kernel as vk
 from railsim.vehicle.kernel import speed_holder_force  # noqa: F401  (re-exported)
@@ -31,23 +32,27 @@ from railsim.wheelrail import kernel as wr
 RING_STEPS = 16384  # rows of the ring buffer of the step records (drained every simulation.DRAIN_PERIOD)
 RING_OUTPUTS = 2048  # rows of the ring buffer of the output records
 
-STOP_MESSAGES = {
-    vk.WHEEL_LIFT: "derailment: a wheel lifted off for 2 m at t = {time:.3f} s",
-    vk.FLANGE_CLIMB: "derailment: Y/Q above {limit} for 2 m (flange climbing) at t = {time:.3f} s",
-    vk.NOT_FINITE: "the solution diverged (NaN, or a deflection beyond 1 m) at t = {time:.3f} s",
-    vk.FORCE_DIVERGED: "the solution diverged (a wheel-rail force above {force:.0f} MN) at t = {time:.3f} s",
-    vk.BUMP_STOP_BEYOND: ("a bump stop is pressed {value_mm:.1f} mm, beyond its last tabulated point, "
-                          "at t = {time:.3f} s"),
-}
+
+def wheel_name(index: int) -> str:
+    """The name of the kernel's wheel ``index`` (two per wheelset, left first), as the channels name it."""
+    return f"wheelset{index // 2 + 1}_{'left' if index % 2 == 0 else 'right'}"
 
 
-def stop_message(status: np.ndarray, y_over_q_limit: float, diverged_force: float) -> str:
-    """"" for a running status (kernel.STATUS layout); else why the checks stopped the run."""
+def kernel_stop(status: np.ndarray, limits, elements: list[str] | None = None) -> Stop | None:
+    """None for a running status (kernel.STATUS layout); else the Stop the checks found (kernel.STOP_CODES).
+    ``limits``: the kernel's SCALARS (or a mapping of its Y_OVER_Q_LIMIT and DIVERGED_FORCE slots);
+    ``elements``: the names of its suspension elements, in its order (VehicleModel.suspension)."""
     code = int(status[vk.CODE])
     if code == vk.RUNNING:
-        return ""
-    return STOP_MESSAGES[code].format(time=status[vk.STOP_TIME], limit=y_over_q_limit, force=diverged_force / 1e6,
-                                      value_mm=abs(status[vk.VALUE]) * 1e3)
+        return None
+    name, counts, limit_slot = vk.STOP_CODES[code]
+    which, value = int(status[vk.WHICH]), float(status[vk.VALUE])
+    if counts == "element":
+        where = elements[which] if elements is not None and which < len(elements) else f"element {which + 1}"
+    else:
+        where = wheel_name(which)
+    return Stop(name, float(status[vk.STOP_TIME]), where, value if np.isfinite(value) else None,
+                None if limit_slot < 0 else float(limits[limit_slot]))
 
 
 @dataclass
@@ -279,9 +284,10 @@ class CompiledForces:
             drained.outputs.append(_ring_rows(self.output_records, drained.next_output, last_output, np.float64))
             drained.next_output = last_output + 1
 
-    def stop_message(self) -> str:
-        """"" while running; else why the kernel's checks stopped the run."""
-        return stop_message(self.status, self.scalars[vk.Y_OVER_Q_LIMIT], self.scalars[vk.DIVERGED_FORCE])
+    def stop(self, elements: list[str] | None = None) -> Stop | None:
+        """None while running; else what the kernel's checks stopped the run for (``elements``: the names
+        of its suspension elements, in its order)."""
+        return kernel_stop(self.status, self.scalars, elements)
 
     def recorded_wheels(self, end_time: float | None = None) -> np.ndarray:
         """Rows (time, traction, per-wheel DETAILS) of every step recorded so far."""

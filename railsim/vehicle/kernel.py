@@ -59,7 +59,18 @@ SLOTS = CONTACT + len(CONTACT_ARRAYS)
 # STATUS
 CODE, STOP_TIME, WHICH, VALUE, LAST_CHECKED = range(5)
 STATUS_SIZE = 5
-RUNNING, WHEEL_LIFT, FLANGE_CLIMB, NOT_FINITE, FORCE_DIVERGED, BUMP_STOP_BEYOND = range(6)
+RUNNING, WHEEL_LIFT, FLANGE_CLIMB, NOT_FINITE, FORCE_DIVERGED, BUMP_STOP_BEYOND, DEFLECTION_DIVERGED = range(7)
+# each stop code: (its code in railsim/stops.py's table, which holds its message, kind and advice; what WHICH
+# counts, "wheel" or "element" (the kernel's suspension elements); the SCALARS slot of the limit its message
+# names, or -1). compiled.kernel_stop makes a stops.Stop of a STATUS with these; plain Python, never compiled.
+STOP_CODES = {
+    WHEEL_LIFT: ("wheel_lift", "wheel", -1),
+    FLANGE_CLIMB: ("flange_climb", "wheel", Y_OVER_Q_LIMIT),
+    NOT_FINITE: ("not_finite", "wheel", -1),
+    FORCE_DIVERGED: ("force_diverged", "wheel", DIVERGED_FORCE),
+    BUMP_STOP_BEYOND: ("bump_stop_beyond", "element", -1),
+    DEFLECTION_DIVERGED: ("deflection_diverged", "element", -1),
+}
 
 RATE_STEP = 0.01  # m: the rails' rates of change by central differences over 2 cm of track
 _Q, _Y, _NORMAL = wr.DETAILS.index("Q"), wr.DETAILS.index("Y"), wr.DETAILS.index("normal_force")
@@ -317,7 +328,7 @@ def wheel_checks(row, counters, status, time, window, y_over_q_limit, diverged_f
             if not math.isfinite(row[base + c]):
                 finite = False
         if not finite:
-            status[CODE], status[STOP_TIME], status[WHICH], status[VALUE] = NOT_FINITE, time, w, 0.0
+            status[CODE], status[STOP_TIME], status[WHICH], status[VALUE] = NOT_FINITE, time, w, math.nan
             return
         if abs(normal) > diverged_force:
             status[CODE], status[STOP_TIME], status[WHICH], status[VALUE] = FORCE_DIVERGED, time, w, normal
@@ -349,7 +360,7 @@ def _check(s, d, row, latest_elements, time):
             last = tables[np.int64(rows[e, el.TABLE_START]) + np.int64(rows[e, el.TABLE_LENGTH]) - 1, 0]
             deflection = latest_elements[e, 6 + axis]
             if not math.isfinite(deflection) or abs(deflection) > 1.0:  # a blown-up state, not a pressed stop
-                status[CODE], status[STOP_TIME], status[WHICH], status[VALUE] = NOT_FINITE, time, e, deflection
+                status[CODE], status[STOP_TIME], status[WHICH], status[VALUE] = DEFLECTION_DIVERGED, time, e, deflection
                 return
             if abs(deflection) > last:
                 status[CODE], status[STOP_TIME], status[WHICH], status[VALUE] = BUMP_STOP_BEYOND, time, e, deflection

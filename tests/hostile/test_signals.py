@@ -212,6 +212,7 @@ def test_run_interrupted_keeps_its_results_marked_incomplete(tmp_path):
     one_line(err, "interrupted (SIGINT)")
     summary = json.loads((out / "summary.json").read_text())
     assert summary["complete"] is False and "interrupted" in summary["message"]
+    assert summary["stop"]["kind"] == "interrupted" and summary["stop"]["value"] == "SIGINT"
     assert 0.0 < summary["simulated_time_s"] < 900.0
 
 
