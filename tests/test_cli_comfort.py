@@ -94,3 +94,31 @@ def test_bad_csv_is_one_line_with_exit_code_2(case, expected, tmp_path, capsys):
     assert main(["comfort", str(path)]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and str(path) in err and expected in err
+
+
+def test_a_run_folder_is_evaluated_over_the_runs_zone(tmp_path, capsys):
+    # a run's folder: 1 m/s^2 r.m.s. at 8 Hz over the first 4 s (a fade-in transient), 0.1 m/s^2 after it, and
+    # summary.json's evaluation zone from 5 s. Evaluated from there (weighted from the start), N_MV is that of
+    # the quiet part, 6 x 0.1 x |Wb(8 Hz)| within 0.5 % as test_json_output_has_the_indices (the weightings'
+    # memory of the loud part is gone within 0.5 s: measured 0.08 % from 4 s on); the same file as a plain CSV is
+    # evaluated whole and says so
+    t = np.arange(int(20 * RATE)) / RATE
+    az = 0.1 * math.sqrt(2) * np.sin(2 * np.pi * 8.0 * t) * np.where(t < 4.0, 10.0, 1.0)
+    folder = tmp_path / "run"
+    folder.mkdir()
+    write_csv(folder / "floor_accelerations_centre.csv", t, 0 * t, 0 * t, az)
+    (folder / "summary.json").write_text(json.dumps({"evaluation_zone": {"start_s": 5.0, "rule": "after the fade-in"},
+                                                     "comfort": {}}))
+    assert main(["comfort", str(folder), "--json"]) == 0
+    zoned = json.loads(capsys.readouterr().out)
+    expected = 6 * 0.1 * get_weighting("Wb").magnitude(8.0)
+    assert zoned["evaluated_from_s"] == pytest.approx(5.0) and zoned["N_MV"] == pytest.approx(expected, rel=5e-3)
+    assert "the run's evaluation zone" in zoned["notes"][0]
+    assert main(["comfort", str(folder / "floor_accelerations_centre.csv"), "--json"]) == 0
+    whole = json.loads(capsys.readouterr().out)
+    assert whole["evaluated_from_s"] == 0.0 and whole["N_MV"] > 2 * expected
+    assert whole["notes"][0].startswith("the whole record is evaluated: a CSV file carries no evaluation zone")
+    # a folder without a summary (a measured record's): whole, and the note says why
+    (folder / "summary.json").unlink()
+    assert main(["comfort", str(folder), "--json"]) == 0
+    assert "no summary.json in the folder" in json.loads(capsys.readouterr().out)["notes"][0]

@@ -262,3 +262,65 @@ def test_input_below_100hz_is_refused():
     with pytest.raises(ValueError, match="at least 100 Hz"):
         safety.en14363(t, d, np.zeros_like(q), q, Q0)
 
+
+
+def test_quasi_static_y_over_q_is_the_median_of_the_ratio():
+    # the curve case above: Y/Q = (-30 kN + r)/(75 kN + r) is monotone in the ripple r, so its P50 is that of
+    # r = 0, -0.4. The median of r may move by 79 N (above); d(Y/Q)/dr = 105 kN / (75 kN)^2 = 0.0187 per kN
+    # turns that into 0.0015: tolerance 0.002
+    t, d = run(200.0, 40.0, 25.0)
+    curve = (d >= 300.0) & (d <= 700.0)
+    ripple = 5e3 * np.sin(2 * np.pi * 8.0 * t)
+    q = np.full((len(t), 4), Q0)
+    y = np.zeros_like(q)
+    q[curve, 1] = 75e3 + ripple[curve]
+    y[curve, 1] = -30e3 + ripple[curve]
+    result = safety.en14363(t, d, y, q, Q0, zone_start_m=50.0, curve_mask=curve, hunting_frequency_hz=5.0)
+    assert result["per_wheel"]["wheelset1_right"]["y_over_q_qst"] == pytest.approx(-0.4, abs=0.002)
+    assert result["per_wheel"]["wheelset1_left"]["y_over_q_qst"] == pytest.approx(0.0, abs=1e-9)
+    assert result["y_over_q_qst"]["where"] == "wheelset1_right" and result["y_over_q_qst"]["information_only"]
+    assert "y_over_q_qst" not in result["limits"]  # no running limit on R >= 250 m
+    assert result["verdict_withheld"] is None and result["passed"] is True
+
+
+@pytest.mark.parametrize("speed_kmh, length_m", [(80.0, 100.0), (139.9, 100.0), (140.0, 250.0), (220.0, 250.0),
+                                                 (220.1, 500.0), (300.0, 500.0)])
+def test_minimum_section_length_by_speed_class(speed_kmh, length_m):
+    # 100 m below 140 km/h, 250 m for 140-220 km/h, 500 m above (limits.MIN_SECTION_LENGTHS_M and its source)
+    assert limits.minimum_section_length(speed_kmh) == length_m
+
+
+def _over_the_limit(length_m):
+    """Y/Q 0.87 on one wheel over a zone of ``length_m`` from 40 m, at 120 km/h (over the 0.8 limit)."""
+    speed = 120 / 3.6
+    t, d = run(200.0, (40.0 + length_m + 5.0) / speed, speed)
+    q = np.full((len(t), 4), Q0)
+    y = np.zeros_like(q)
+    y[:, 0] = 0.87 * Q0
+    return safety.en14363(t, d, y, q, Q0, zone_start_m=40.0, zone_end_m=40.0 + length_m, hunting_frequency_hz=5.0)
+
+
+def test_a_zone_shorter_than_the_section_gives_no_verdict():
+    # the tracker's case: 83 m assessed at 120 km/h, under the 100 m section of that speed class. The values and
+    # limits stay; there is no PASS and no FAIL, and the reason names both lengths
+    short = _over_the_limit(83.0)
+    assert short["within_limits"] is None and short["passed"] is None
+    assert "83 m" in short["verdict_withheld"] and "100 m" in short["verdict_withheld"]
+    assert short["y_over_q_2m_p99_85"]["value"] == pytest.approx(0.87, rel=1e-3)
+    assert short["limits"]["y_over_q_2m_p99_85"] == 0.8
+    lines, failing = safety.format_verdicts(short)
+    assert not failing and not any("PASS" in line or "FAIL" in line for line in lines)
+    assert sum("no verdict" in line for line in lines) == len(short["limits"])
+    row = safety.flat_verdicts(short)
+    assert row["safety_passed"] is None and row["y_over_q_2m_p99_85_ok"] is None
+    json.dumps(short, allow_nan=False)
+    # the same signal over a whole 100 m section: the verdict, FAIL, as before
+    whole = _over_the_limit(100.0)
+    assert whole["verdict_withheld"] is None and whole["passed"] is False
+    assert whole["within_limits"]["y_over_q_2m_p99_85"] is False
+
+
+def test_withheld_reasons_add_up():
+    result = safety.withhold_verdicts(_over_the_limit(83.0), "the run stopped early")
+    assert result["verdict_withheld"].startswith("the assessed zone is 83 m long")
+    assert result["verdict_withheld"].endswith("; the run stopped early") and result["within_limits"] is None

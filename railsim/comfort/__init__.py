@@ -23,6 +23,7 @@ from railsim.comfort.indices import (
     sperling_spectral,
     standing_comfort,
     weight_channels,
+    zone_first_sample,
 )
 from railsim.comfort.weighting import WEIGHTINGS, Weighting, apply_weighting, get_weighting
 
@@ -31,4 +32,5 @@ __all__ = [
     "BLOCK_S", "CC_SCALE", "INDEX_TABLE", "ISO_SCALE", "N_SCALE", "STUDY_INDEX_KEYS", "WZ_SCALE", "Index",
     "PointComfort", "continuous_comfort", "evaluate_point", "iso2631_comfort", "mean_comfort_standard",
     "scale_word", "seated_comfort", "sperling_sinusoid", "sperling_spectral", "standing_comfort", "weight_channels",
+    "zone_first_sample",
 ]

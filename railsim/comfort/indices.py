@@ -573,6 +573,29 @@ class PointComfort:
     continuous: dict
 
 
+def zone_first_sample(start_s: float, rate: float, samples: int) -> int:
+    """The first sample of an evaluation zone that begins ``start_s`` after a record's first sample.
+
+    The one rule by which ``railsim run`` (its summary) and ``railsim comfort RUN`` (the run's
+    floor_accelerations files) find the zone a run recorded: the nearest sample, at most ``samples``.
+
+    Parameters
+    ----------
+    start_s : float
+        Start of the zone after the record's first sample, s.
+    rate : float
+        Sample rate, Hz.
+    samples : int
+        Length of the record.
+
+    Returns
+    -------
+    int
+        Index of the first sample of the zone (``samples`` when the zone begins after the record).
+    """
+    return min(int(round(start_s * rate)), int(samples))
+
+
 def evaluate_point(ax, ay, az, rate: float, *, wb: str = "Wb", seat_y=None, seat_z=None, back_x=None,
                    k=(1.0, 1.0, 1.0), start: int = 0) -> PointComfort:
     """Every comfort index of one measuring point: EN 12299, ISO 2631-1 and Sperling's Wz.

@@ -6,6 +6,7 @@ railsim.comfort; plots from railsim.report.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +20,7 @@ from railsim.textio import TextFileError, read_csv
 
 CSV_COLUMNS = ("time_s", "ax_mps2", "ay_mps2", "az_mps2")
 MEASURED_CSV_NAME = "floor_accelerations.csv"  # inside a results folder: one file per measuring point
+RUN_SUMMARY_NAME = "summary.json"  # a `railsim run` folder's summary: its evaluation zone (simulation._summary)
 MIN_DURATION_S = indices.BLOCK_S
 # Sample rates: below MIN_RATE_HZ the record misses most of the vertical weighting's band (Wb: 4-16 Hz)
 # and is refused; below FULL_BAND_RATE_HZ it misses part of the 0.4-80 Hz band that EN 12299 and ISO
@@ -39,6 +41,10 @@ class FloorRecord:
     ax: np.ndarray
     ay: np.ndarray
     az: np.ndarray
+    # where the evaluation zone starts, s after the first sample: a run's (its summary.json
+    # "evaluation_zone"), None for a plain record (evaluated whole); ``zone_rule`` says what it is
+    start_s: float | None = None
+    zone_rule: str = ""
 
 
 def read_floor_csv(path) -> FloorRecord:
@@ -82,16 +88,64 @@ def read_input(path) -> list[FloorRecord]:
         files = sorted(path.glob("floor_accelerations*.csv"))
         if not files:
             raise InputError(f"{path}: no {MEASURED_CSV_NAME} (or floor_accelerations_<point>.csv) in this folder")
-        return [read_floor_csv(f) for f in files]
+        records = [read_floor_csv(f) for f in files]
+        start_s, rule = run_zone_start(path)
+        for record in records:
+            record.start_s, record.zone_rule = start_s, rule
+        return records
     if not path.exists():
         raise InputError(f"{path}: file not found")
     return [read_floor_csv(path)]
 
 
+def run_zone_start(folder) -> tuple[float | None, str]:
+    """(start of the evaluation zone in s, its rule) of a `railsim run` folder, from its summary.json;
+    (None, why not) for a folder without one (a measured record's folder, an unfinished run)."""
+    path = Path(folder) / RUN_SUMMARY_NAME
+    if not path.exists():
+        return None, f"no {RUN_SUMMARY_NAME} in the folder"
+    try:
+        summary = json.loads(path.read_text())
+    except (OSError, ValueError) as error:
+        raise InputError(f"{path}: not readable as JSON ({error})") from None
+    zone = summary.get("evaluation_zone") if isinstance(summary, dict) else None
+    if isinstance(zone, dict) and isinstance(zone.get("start_s"), (int, float)):
+        return float(zone["start_s"]), str(zone.get("rule") or "the run's evaluation zone")
+    points = summary.get("comfort") if isinstance(summary, dict) else None
+    if isinstance(points, dict):  # a run written before "evaluation_zone": the zone its comfort used
+        for values in points.values():
+            if isinstance(values, dict) and isinstance(values.get("evaluated_from_s"), (int, float)):
+                return float(values["evaluated_from_s"]), "the run's evaluation zone"
+    return None, f"{RUN_SUMMARY_NAME} records no evaluation zone"
+
+
 def evaluate(record: FloorRecord, wb: str = "Wb") -> tuple[dict, indices.WeightedChannels, dict]:
-    """All comfort indices of one measuring point (railsim.comfort.evaluate_point), with their scale words and notes."""
-    point = comfort.evaluate_point(record.ax, record.ay, record.az, record.rate, wb=wb)
+    """All comfort indices of one measuring point (railsim.comfort.evaluate_point), with their scale words and notes.
+
+    A run's record is evaluated over the run's own zone (from ``record.start_s``, found by the rule the
+    run used, :func:`railsim.comfort.zone_first_sample`), so that `railsim comfort RUN` gives the N_MV
+    `railsim run` gave; a plain record is evaluated whole, and the notes say which it was.
+    """
     notes = []
+    samples = len(record.ax)
+    first = 0
+    if record.start_s is not None:
+        first = comfort.zone_first_sample(record.start_s, record.rate, samples)
+        if (samples - first) / record.rate < MIN_DURATION_S:
+            notes.append(f"the run's evaluation zone ({record.zone_rule}, from t = {first / record.rate:.1f} s) "
+                         f"holds less than one {MIN_DURATION_S:g} s block, and `railsim run` gave no comfort for "
+                         "it; the whole record is evaluated here instead, fade-in included")
+            first = 0
+        else:
+            notes.append(f"evaluated from t = {first / record.rate:.2f} s, the run's evaluation zone "
+                         f"({record.zone_rule}), as `railsim run` evaluates it; the record is weighted from its start")
+    elif record.zone_rule:
+        notes.append(f"the whole record is evaluated ({record.zone_rule}); a run's summary would give the zone "
+                     "`railsim run` uses")
+    else:
+        notes.append("the whole record is evaluated: a CSV file carries no evaluation zone (given a `railsim run` "
+                     "folder, the run's zone after the irregularities' fade-in is used, as `railsim run` does)")
+    point = comfort.evaluate_point(record.ax, record.ay, record.az, record.rate, wb=wb, start=first)
     if not point.complete_zone:
         notes.append(f"record of {point.duration_s:.1f} s is shorter than the 5 min zone of EN 12299; "
                      f"N_MV and N_VD are evaluated over {point.blocks_per_zone[0]} blocks of 5 s")
@@ -102,6 +156,7 @@ def evaluate(record: FloorRecord, wb: str = "Wb") -> tuple[dict, indices.Weighte
     if point.values["N_VA"] is None:
         notes.append("N_VA needs seat-pan and backrest channels; none given")
     result = {"point": record.name, "sample_rate_hz": record.rate, "duration_s": point.duration_s,
+              "evaluated_from_s": first / record.rate,
               "vertical_weighting": point.vertical_weighting, **point.values, "notes": notes}
     # scale_word gives "n/a" for N_VA without seat channels (None)
     result["words"] = {index.key: indices.scale_word(result[index.key], index.scale) for index in indices.INDEX_TABLE}

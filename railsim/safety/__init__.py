@@ -12,6 +12,7 @@ from railsim.safety.assessment import (
     en14363,
     flat_verdicts,
     format_verdicts,
+    withhold_verdicts,
 )
 from railsim.safety.filters import (
     anti_alias_decimate,
@@ -25,6 +26,7 @@ from railsim.safety.filters import (
 from railsim.safety.limits import (
     Y_OVER_Q_LIMIT,
     instability_limit,
+    minimum_section_length,
     track_shift_limit,
     vertical_force_limit,
 )
@@ -32,9 +34,9 @@ from railsim.safety.processing import hunting_frequency, percentile, sliding_mea
 
 __all__ = [
     "LIFT_FRACTION", "LIFTED_Y_OVER_Q", "default_wheel_names", "default_wheelset_names", "en14363", "flat_verdicts",
-    "format_verdicts",
+    "format_verdicts", "withhold_verdicts",
     "anti_alias_decimate", "assessment_lowpass", "bandpass", "bandpass_gain", "hunting_band", "lowpass",
     "lowpass_gain",
-    "Y_OVER_Q_LIMIT", "instability_limit", "track_shift_limit", "vertical_force_limit",
+    "Y_OVER_Q_LIMIT", "instability_limit", "minimum_section_length", "track_shift_limit", "vertical_force_limit",
     "hunting_frequency", "percentile", "sliding_mean", "sliding_rms",
 ]

@@ -113,7 +113,10 @@ def en14363(time_s, distance_m, y_n, q_n, static_wheel_loads_n, wheel_names=None
     -------
     dict, JSON-serialisable (plain floats, bools, strings, lists, None); see docs/safety.md.
     Each quantity is {"value": worst over wheels or wheelsets, "where": its name, ...}; ``limits`` and
-    ``within_limits`` are keyed by the same quantity names.
+    ``within_limits`` are keyed by the same quantity names. Over a zone shorter than the section the
+    standard's verdicts rest on (:func:`railsim.safety.limits.minimum_section_length`) there is no
+    verdict: ``within_limits`` and ``passed`` are None and ``verdict_withheld`` gives the reason
+    (see :func:`withhold_verdicts`); otherwise ``verdict_withheld`` is None.
 
     References
     ----------
@@ -247,13 +250,20 @@ def en14363(time_s, distance_m, y_n, q_n, static_wheel_loads_n, wheel_names=None
         _, y_grid = processing.on_distance_grid(fine_distance, y_f, start, end, spacing)
         y_qst = processing.percentile(y_grid[in_curve], processing.PERCENTILE_QUASI_STATIC)
         q_qst = processing.percentile(q_grid[in_curve], processing.PERCENTILE_QUASI_STATIC)
+        # (Y/Q)qst: the P50 of the filtered Y/Q itself (Q floored as above), information only here
+        _, ratio_grid = processing.on_distance_grid(fine_distance, ratio, start, end, spacing)
+        ratio_qst = processing.percentile(ratio_grid[in_curve], processing.PERCENTILE_QUASI_STATIC)
         _, result["y_qst_n"] = _one_sided(np.abs(y_qst), wheel_names)
         _, result["q_qst_n"] = _one_sided(q_qst, wheel_names)
+        k = int(np.argmax(np.abs(ratio_qst)))
+        result["y_over_q_qst"] = {"value": float(np.abs(ratio_qst[k])), "where": wheel_names[k],
+                                  "information_only": True}
         lim["y_qst_n"], lim["q_qst_n"] = limits.Y_QST_LIMIT_N, limits.Q_QST_LIMIT_N
         for i, name in enumerate(wheel_names):
-            per_wheel[name].update({"y_qst_n": float(y_qst[i]), "q_qst_n": float(q_qst[i])})
+            per_wheel[name].update({"y_qst_n": float(y_qst[i]), "q_qst_n": float(q_qst[i]),
+                                    "y_over_q_qst": float(ratio_qst[i])})
     else:
-        result["y_qst_n"] = result["q_qst_n"] = None
+        result["y_qst_n"] = result["q_qst_n"] = result["y_over_q_qst"] = None
 
     k = int(np.argmax(lifted_length))
     result["wheel_lift"] = {"value": float(lifted_length[k]), "where": wheel_names[k] if lifted_length[k] > 0 else None,
@@ -268,6 +278,12 @@ def en14363(time_s, distance_m, y_n, q_n, static_wheel_loads_n, wheel_names=None
     result["limits"] = lim
     result["within_limits"] = ok
     result["passed"] = bool(all(ok.values()))
+    result["verdict_withheld"] = None
+    minimum = limits.minimum_section_length(speed_kmh)
+    if end - start < minimum - 1e-9:
+        withhold_verdicts(result, f"the assessed zone is {end - start:.0f} m long, shorter than the {minimum:.0f} m "
+                                  f"section EN 14363 verdicts rest on at {speed_kmh:.0f} km/h "
+                                  f"({limits.MIN_SECTION_SOURCE})")
     result["limit_sources"] = {key: limits.SOURCES[key] for key in QUANTITY_ORDER if key in lim or
                                key == "delta_q_over_q_p99_85"}
     result["per_wheel"] = per_wheel
@@ -297,6 +313,32 @@ def en14363(time_s, distance_m, y_n, q_n, static_wheel_loads_n, wheel_names=None
     return result
 
 
+def withhold_verdicts(result: dict, reason: str) -> dict:
+    """Take the verdicts out of an :func:`en14363` result where the standard gives none.
+
+    The values and limits stay; ``within_limits`` and ``passed`` become None and
+    ``verdict_withheld`` says why (a zone shorter than the standard's section, a run that stopped
+    early). A second reason is appended to the first.
+
+    Parameters
+    ----------
+    result : dict
+        What :func:`en14363` returned; changed in place.
+    reason : str
+        Why there is no verdict, one sentence for the console and the report.
+
+    Returns
+    -------
+    dict
+        ``result``.
+    """
+    earlier = result.get("verdict_withheld")
+    result["within_limits"] = None
+    result["passed"] = None
+    result["verdict_withheld"] = reason if not earlier else f"{earlier}; {reason}"
+    return result
+
+
 _LABELS = {
     "y_over_q_2m_p99_85": ("(Y/Q)2m P0.15/P99.85", 1.0, "", "{:8.3f}"),
     "sum_y_2m_p99_85_n": ("(sum Y)2m P0.15/P99.85", 1e-3, " kN", "{:8.1f}"),
@@ -312,7 +354,8 @@ _LABELS = {
 def format_verdicts(result: dict) -> tuple[list[str], list[str]]:
     """Console lines "quantity  value  limit  PASS/FAIL  where" of an :func:`en14363` result.
 
-    dQ/Q0 is shown as information, without a verdict.
+    dQ/Q0 is shown as information, without a verdict. Where the result's verdicts are withheld
+    (``within_limits`` None) each line says "no verdict" and nothing is failing.
 
     Parameters
     ----------
@@ -327,6 +370,7 @@ def format_verdicts(result: dict) -> tuple[list[str], list[str]]:
         The keys of the quantities over their limits.
     """
     lines, failing = [], []
+    judged = result.get("within_limits") is not None
     for key in QUANTITY_ORDER:
         quantity = result.get(key)
         if quantity is None:
@@ -336,6 +380,9 @@ def format_verdicts(result: dict) -> tuple[list[str], list[str]]:
         where = quantity.get("where") or "-"
         if key in result.get("limits", {}):
             limit = number.format(result["limits"][key] * scale)
+            if not judged:  # result["verdict_withheld"] says why
+                lines.append(f"  {label:<24}{value}{unit:<3}  limit {limit}{unit:<3}  no verdict  {where}")
+                continue
             verdict = "PASS" if result["within_limits"][key] else "FAIL"
             if verdict == "FAIL":
                 failing.append(key)
@@ -364,7 +411,7 @@ def flat_verdicts(result: dict | None) -> dict:
         quantity = (result or {}).get(key)
         row[key] = quantity["value"] if quantity else float("nan")
         if key in (result or {}).get("limits", {}) or result is None:
-            row[f"{key}_ok"] = result["within_limits"].get(key) if result else None
+            row[f"{key}_ok"] = (result.get("within_limits") or {}).get(key) if result else None
     row["safety_passed"] = result.get("passed") if result else None
     return row
 

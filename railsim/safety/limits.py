@@ -44,6 +44,17 @@ Q_MAX_CAPS = ((160.0, 200e3), (200.0, 190e3), (250.0, 180e3), (300.0, 170e3), (f
 Y_QST_LIMIT_N = 60e3
 Q_QST_LIMIT_N = 145e3
 
+# Shortest track section a single run's verdicts may rest on, by speed class: 100 m below 140 km/h,
+# 250 m from 140 to 220 km/h (both included), 500 m above (upper speed of the class in km/h, length in m). These are
+# the section lengths of UIC 518's evaluation of tangent and large-radius test sections as the GENSYS
+# reference manual restates them (gensys.se/doc_html/trc_qnumb_track.html, "L_INTERVAL": 100 m for
+# speeds lower than 140 km/h, 250 m for 140-220 km/h, 500 m over 220 km/h). The clause of
+# EN 14363:2016 that sets the test-section lengths of the normal measuring method could not be read
+# here; docs/safety.md marks this rule "to verify against the printed clause".
+MIN_SECTION_LENGTHS_M = ((140.0, 100.0), (220.0, 250.0), (float("inf"), 500.0))
+MIN_SECTION_SOURCE = ("UIC 518 section lengths 100/250/500 m for V < 140 / 140-220 / > 220 km/h, as restated "
+                      "in the GENSYS manual (trc_qnumb_track); EN 14363:2016 clause to verify")
+
 SOURCES = {
     "y_over_q_2m_p99_85": "(Y/Q)lim = 0.8 for tangent track and R >= 250 m; EN 14363:2016 7.6, UIC 518:2009",
     "sum_y_2m_p99_85_n": "(sum Y)lim = alpha (10 kN + 2 Q0/3), alpha 1 (passenger) / 0.85 (freight); "
@@ -184,3 +195,28 @@ def vertical_force_limit(static_wheel_load, speed_kmh: float) -> float:
            values), track loading; UIC 518:2009 (the same values).
     """
     return min(Q_MAX_CONSTANT_N + float(static_wheel_load), vertical_force_cap(speed_kmh))
+
+
+def minimum_section_length(speed_kmh: float) -> float:
+    """Shortest assessed zone, m, that a single run's EN 14363 verdicts may rest on.
+
+    Parameters
+    ----------
+    speed_kmh : float
+        The speed over the zone, km/h.
+
+    Returns
+    -------
+    float
+        100 m below 140 km/h, 250 m from 140 km/h to 220 km/h, 500 m above.
+
+    References
+    ----------
+    .. [1] UIC 518:2009, test-section lengths of tangent track and large-radius curves, as restated in
+           the GENSYS reference manual, program TRC_QNUMB_TRACK ("L_INTERVAL"),
+           gensys.se/doc_html/trc_qnumb_track.html. The EN 14363:2016 clause is to be verified.
+    """
+    (low_kmh, short), (high_kmh, middle), (_, long) = MIN_SECTION_LENGTHS_M
+    if speed_kmh < low_kmh:
+        return short
+    return middle if speed_kmh <= high_kmh else long
