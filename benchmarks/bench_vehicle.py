@@ -9,6 +9,8 @@ times (default 3), alternating; the medians and the median of the per-run ratios
   simulated seconds (default 60);
 * unit: examples/irico_dmu_two_car_tangent_fra5.yaml, two such cars coupled, as `railsim run` does it
   (its real-time factor, and per car: car-seconds simulated per second);
+* curve: examples/irico_dmu_curve_r1200.yaml whole (36 s through the R 1200 m curve at 150 km/h, the
+  contact in the kernel's track frames, the lumped track under it), as `railsim run` does it;
 * skeleton: the same bodies, suspension topology and track masses (the default lumped track) as
   Exudyn's built-in elements: RigidBodySpringDamper connectors, linear secondary springs and
   dampers, and built-in linear springs from each wheel to its rail mass for the contact; the same
@@ -25,6 +27,8 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = {"full": "irico_dmu_tangent_fra5.yaml", "unit": "irico_dmu_two_car_tangent_fra5.yaml",
+            "curve": "irico_dmu_curve_r1200.yaml"}
 
 
 def child(kind: str, duration: float) -> None:
@@ -38,14 +42,16 @@ def child(kind: str, duration: float) -> None:
     from railsim.vehicle.parameters import LinearSecondary, VerticalDamper
     from railsim.wheelrail.forces import ContactParameters
 
-    example = "irico_dmu_two_car_tangent_fra5.yaml" if kind == "unit" else "irico_dmu_tangent_fra5.yaml"
+    example = EXAMPLES.get(kind, "irico_dmu_tangent_fra5.yaml")
     spec = ROOT / "examples" / example
     started = time.perf_counter()
-    if kind in ("full", "unit"):
+    if kind in ("full", "unit", "curve"):
         import tempfile
 
+        # the curve example runs whole (its 36 s take the car through the whole curve)
+        overrides = [] if kind == "curve" else [f"scenario.duration={duration} s"]
         with tempfile.TemporaryDirectory() as out:
-            summary = run_scenario(spec, out, [f"scenario.duration={duration}"], progress=False)
+            summary = run_scenario(spec, out, overrides, progress=False)
         wall, simulated = summary["wall_time_s"], summary["simulated_time_s"]
     else:
         (variant,) = load_variants(spec)
@@ -80,23 +86,28 @@ def child(kind: str, duration: float) -> None:
 def main(duration: float = 60.0, runs: int = 3) -> dict:
     import statistics
 
-    records: dict = {"skeleton": [], "full": [], "unit": []}
-    ratios = []
+    records: dict = {"skeleton": [], "full": [], "unit": [], "curve": []}
+    ratios, curve_ratios = [], []
     for _ in range(runs):
-        for kind in ("skeleton", "full", "unit"):
+        for kind in records:
             text = subprocess.run([sys.executable, __file__, "--child", kind, str(duration)], capture_output=True,
                                   text=True, check=True).stdout.strip().splitlines()[-1]
             records[kind].append(json.loads(text))
         ratios.append(records["full"][-1]["wall_s"] / records["skeleton"][-1]["wall_s"])
+        curve_ratios.append(records["curve"][-1]["real_time_factor"] / records["full"][-1]["real_time_factor"])
     out = {}
     for kind, rows in records.items():
         wall = statistics.median(r["wall_s"] for r in rows)
         out[kind] = {"wall_s": wall, "simulated_s": rows[0]["simulated_s"],
                      "real_time_factor": rows[0]["simulated_s"] / wall,
                      "peak_memory_mib": max(r["peak_memory_mib"] for r in rows), "runs": rows}
-        print(f"{kind:9s}: {duration:.0f} s simulated in {wall:.1f} s (median of {runs}), real-time factor "
+        print(f"{kind:9s}: {rows[0]['simulated_s']:.0f} s simulated in {wall:.1f} s (median of {runs}), "
+              "real-time factor "
               f"{out[kind]['real_time_factor']:.2f}, peak memory {out[kind]['peak_memory_mib']:.0f} MiB")
     out["ratio"] = statistics.median(ratios)
+    out["curve_over_straight"] = statistics.median(curve_ratios)
+    print(f"curve (R 1200 m, 150 km/h, compiled contact, lumped track) / straight real-time factor: "
+          f"{out['curve_over_straight']:.2f} (median of per-run ratios; target: curve >= 12)")
     unit = out["unit"]["real_time_factor"]
     print(f"unit of 2 cars: {unit:.2f} x real time, {2 * unit:.2f} car-seconds per second; single car "
           f"{out['full']['real_time_factor']:.2f}")

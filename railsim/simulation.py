@@ -343,7 +343,8 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
 def _track_summary(model, scenario) -> dict:
     if model.track is None:
         why = "as asked" if scenario.track.structure.model == "rigid" else (
-            "the readable contact path (curved track or an implicit solver) has no track masses yet")
+            "the readable contact path (an implicit solver, or a creep law without a compiled form) has no track "
+            "masses yet")
         return {"model": "rigid", "why": why}
     return {"model": "lumped", "source": scenario.track.structure.source, "mass_kg": model.track.mass,
             "vertical_stiffness_n_per_m": model.track.vertical_stiffness,

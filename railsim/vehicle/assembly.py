@@ -494,7 +494,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
     that linearisation needs, since a spinning body's rotation coordinates never come to rest.
 
     ``compiled`` (explicit solvers only: rotation-vector nodes): the suspension, the air springs and,
-    on straight track, the contact in one compiled kernel (vehicle/compiled.py; ``native_dispatch``
+    on straight and curved track, the contact in one compiled kernel (vehicle/compiled.py; ``native_dispatch``
     as there); otherwise Exudyn connectors, AirSpringConnectors and one WheelRailElement per
     wheelset, the readable references. ``builtin_contact`` = (lateral stiffness, vertical stiffness,
     damping) per wheelset replaces the wheel-rail contact by built-in linear springs (a skeleton for
@@ -517,7 +517,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
     carbody = carbodies[0]
     wheel_loads = p.static_wheel_loads()  # per wheelset of the unit, front to back
     # a creep law without a compiled form runs on the readable contact (wheelrail.laws; slow, and it says so)
-    compiled_contact = in_kernel and frames is None and builtin_contact is None and contact.compiled
+    compiled_contact = in_kernel and builtin_contact is None and contact.compiled
     on_track = track if (compiled_contact or builtin_contact is not None) else None
     # each centred wheelset sinks into the rails by its static approach, and the rails by the track's deflection
     wheelset_z = [r0 - model.static_approach(q) - (on_track.static_deflection(q) if on_track is not None else 0.0)
@@ -587,7 +587,7 @@ def build_vehicle(p: VehicleParameters, model: ContactModel, contact: ContactPar
             mbs, nodes + track_nodes, [w["slot"] for w in wheelsets],
             (model, contact, r0, rails_at, 0.0 if spin else speed / r0) if compiled_contact else None,
             rows, air_rows, tables, track_slots, hold, native_dispatch, circuit, flexible,
-            weights=[-body["mass"] * GRAVITY for body in rigid])
+            weights=[-body["mass"] * GRAVITY for body in rigid], frames=frames)
         if compiled_contact:
             elements.append(vehicle.compiled)
     else:

@@ -24,6 +24,7 @@ from railsim._native.views import Directory
 from railsim.airspring import circuit as air_circuit
 from railsim.airspring import kernel as air
 from railsim.stops import Stop
+from railsim.track import frames as track_frames
 from railsim.vehicle import elements as el
 from railsim.vehicle import kernel as vk
 from railsim.vehicle.kernel import speed_holder_force  # noqa: F401  (re-exported)
@@ -100,12 +101,14 @@ class CompiledForces:
     the air springs' pneumatic circuit (airspring/circuit.py), or None; ``flexible``: (slot of the
     carbody's modal node among ``bodies``, (points, modes, 6) mode shapes at the FLEX_POINT points) of a
     flexible carbody (vehicle/flexible.py), or None; ``weights``: -m g of the first len(weights) slots (the
-    rigid bodies' gravity, in the kernel instead of Exudyn loads), or None.
+    rigid bodies' gravity, in the kernel instead of Exudyn loads), or None; ``frames``: a
+    railsim.track.TrackFrames of a curved track (the contact in each wheelset's track frame there), or None
+    (straight track along global x).
     """
 
     def __init__(self, mbs, bodies: list, wheelset_slots: list, contact=None, elements=(), air_parameters=(),
                  tables=None, track_slots=None, speed_hold=None, native_dispatch: bool | None = None, circuit=None,
-                 flexible=None, weights=None):
+                 flexible=None, weights=None, frames=None):
         self.mbs = mbs
         self.contact = contact
         self.nodes = list(bodies)
@@ -189,6 +192,11 @@ class CompiledForces:
         d.set(vk.CIRCUIT_OUT, np.zeros((springs, air_circuit.OUT_SIZE)))
         # gravity on the rigid bodies, -m g per slot (weights; empty: Exudyn's own loads carry it)
         d.set(vk.WEIGHTS, np.asarray(weights if weights is not None else [], dtype=float))
+        # a curved track's frames (the contact is evaluated in each wheelset's track frame), or none
+        intervals, segments = track_frames.pack(frames if contact is not None else None)
+        d.set(vk.FRAME_INTERVALS, intervals)
+        d.set(vk.FRAME_SEGMENTS, segments)
+        self.arc = d.set(vk.ARC, np.full(len(wheelsets), -1.0))  # where each wheelset was last located
         d.set(vk.WORK, np.zeros(vk.work_size(len(references) + (1 if self.state_count else 0), shapes.shape[0],
                                              int(scalars[vk.FLEX_MODES]), springs)))
         self.latest_wheels = d.set(vk.LATEST_WHEELS, np.zeros(1 + 2 * len(wheelsets) * len(wr.DETAILS)))

@@ -37,6 +37,7 @@ from railsim._native.signatures import ODE2_SIGNATURE
 from railsim._native.views import directory_from, int_matrix, int_vector, matrix, vector
 from railsim.airspring import circuit as air_circuit
 from railsim.airspring import kernel as air
+from railsim.track import frames as tf
 from railsim.track.rails import rail_displacement
 from railsim.vehicle import elements as el
 from railsim.vehicle import flexible as fx
@@ -46,7 +47,9 @@ from railsim.wheelrail.kernel import rotation_into
 # directory slots
 (SCALARS, REFERENCES, SLOT_INDEX, RIGID, WHEELSETS, TRACK_SLOTS, RAIL_TABLE, ELEMENTS, TABLES, AIR, WHEEL_RECORDS,
  OUTPUT_RECORDS, LATEST_WHEELS, LATEST_ELEMENTS, STATUS, COUNTERS, AIR_WORK, CIRCUIT, CIRCUIT_SPRINGS, CIRCUIT_OUT,
- FLEX_SHAPES, WORK, WEIGHTS, CONTACT_SCALARS, CONTACT) = range(25)
+ FLEX_SHAPES, WORK, WEIGHTS, FRAME_INTERVALS, FRAME_SEGMENTS, ARC, CONTACT_SCALARS, CONTACT) = range(28)
+# FRAME_INTERVALS, FRAME_SEGMENTS: a curved track's frames (railsim/track/frames.py pack; no rows: straight
+# track along global x); ARC: per wheelset the arc length it was last located at (the next Newton start)
 CONTACT_ARRAYS = (0, 1, 2, 3, 7, 8, 13, 14, 15, 16, 20, 21, 22, 28)  # ContactModel.packed entries that are arrays
 CONTACT_MATRICES = (14, 16, 20, 21, 22)
 SLOTS = CONTACT + len(CONTACT_ARRAYS)
@@ -105,7 +108,8 @@ def _contact_model(d):
 # rotation 9), its fixed part (joint frames a0, a1 9 each, arms 3 each, work 12, u, rate, force, local 6
 # each, a flexible point's frame 9), per flexible point (deformation 12, force and moment 3 each), the
 # modes, the circuit's springs
-CONTACT_WORK = 62 + 2 * len(wr.DETAILS)
+CONTACT_WORK = 62 + 2 * len(wr.DETAILS) + 26  # + on curved track: global rotation, frame axes 9 each, origin
+# 3, the frame look-up's scratch 5
 PER_BODY_WORK, ELEMENT_WORK, PER_POINT_WORK = 18, 69, 18
 
 
@@ -126,6 +130,16 @@ def _contact(s, d, q, v, out, latest):
     width = len(wr.DETAILS)
     contacts = work[44:62].reshape((2, 9))
     details = work[62:62 + 2 * width].reshape((2, width))
+    o = 62 + 2 * width
+    global_rotation, axes = work[o:o + 9].reshape((3, 3)), work[o + 9:o + 18].reshape((3, 3))
+    origin, scratch = work[o + 18:o + 21], work[o + 21:o + 26]
+    intervals, segments = matrix(d, FRAME_INTERVALS), matrix(d, FRAME_SEGMENTS)
+    if intervals.shape[0]:
+        _wheelsets_curved(s, _contact_model(d), q, v, out, latest, references, slots, wheelsets, track_slots, table,
+                          position, velocity, omega, heads, head_rates, ahead, behind, force, torque, rail_forces,
+                          rotation, contacts, details, intervals, segments, vector(d, ARC), global_rotation, axes,
+                          origin, scratch)
+        return
     _wheelsets(s, _contact_model(d), q, v, out, latest, references, slots, wheelsets, track_slots, table, position,
                velocity, omega, heads, head_rates, ahead, behind, force, torque, rail_forces, rotation, contacts,
                details)
@@ -159,6 +173,71 @@ def _wheelsets(s, model, q, v, out, latest, references, slots, wheelsets, track_
                             s[NOMINAL_SPIN], references[wheelsets[k]], q, v, j, track, heads, head_rates, position,
                             rotation, velocity, omega, force, torque, rail_forces, details, contacts)
         el.add_wrench(out, j, rotation, force, torque)
+        if track >= 0:
+            for m in range(4):
+                out[track + m] += rail_forces[m]
+        for side in range(2):
+            for c in range(width):
+                latest[1 + (2 * k + side) * width + c] = details[side, c]
+
+
+@njit(cache=True, **wr.NO_REFERENCE_COUNTING)
+def _wheelsets_curved(s, model, q, v, out, latest, references, slots, wheelsets, track_slots, table, position,
+                      velocity, omega, heads, head_rates, ahead, behind, force, torque, rail_forces, rotation, contacts,
+                      details, intervals, segments, arc, global_rotation, axes, origin, scratch):
+    """_wheelsets on a curved track (railsim/track/frames.py): each wheelset located on the design
+    centreline, its motion taken into the track frame there, its irregularities at that arc length, the
+    contact there (as the readable path's WheelRailElement), its force and torque turned back to global."""
+    width = len(wr.DETAILS)
+    law = np.int64(s[LAW])
+    step, ideal, ramp, height = s[RAIL_STEP], s[IDEAL_UNTIL], s[RAMP], s[HEIGHT]
+    for k in range(wheelsets.shape[0]):
+        j = slots[wheelsets[k]]
+        wr.wheelset_motion(references[wheelsets[k]], q, v, j, 0.0, s[NOMINAL_SPIN], position, global_rotation,
+                           velocity, omega)
+        if arc[k] < 0.0:  # not located yet: the plan x is the first guess (the track starts straight)
+            arc[k] = position[0]
+        where = tf.locate(intervals, segments, position[0], position[1], arc[k], scratch)
+        arc[k] = where
+        tf.frame(intervals, segments, where, origin, axes, scratch)
+        # into the track frame: position (relative to its origin, then to the nominal height), rotation
+        # axes^T R, velocity and angular velocity axes^T (.)
+        for m in range(3):
+            heads[m] = position[m] - origin[m]  # heads as scratch, set below
+        for m in range(3):
+            position[m] = axes[0, m] * heads[0] + axes[1, m] * heads[1] + axes[2, m] * heads[2]
+        position[0] = 0.0
+        position[2] -= height
+        for m in range(3):
+            for c in range(3):
+                rotation[m, c] = axes[0, m] * global_rotation[0, c] + axes[1, m] * global_rotation[1, c] + \
+                    axes[2, m] * global_rotation[2, c]
+        for m in range(3):
+            heads[m] = velocity[m]
+        for m in range(3):
+            velocity[m] = axes[0, m] * heads[0] + axes[1, m] * heads[1] + axes[2, m] * heads[2]
+        for m in range(3):
+            heads[m] = omega[m]
+        for m in range(3):
+            omega[m] = axes[0, m] * heads[0] + axes[1, m] * heads[1] + axes[2, m] * heads[2]
+        heads[:] = 0.0
+        head_rates[:] = 0.0
+        if table.shape[0] >= 4:  # the irregularities at its arc length, their rates along the track
+            rail_displacement(table, step, ideal, ramp, where, heads)
+            rail_displacement(table, step, ideal, ramp, where + RATE_STEP, ahead)
+            rail_displacement(table, step, ideal, ramp, where - RATE_STEP, behind)
+            for m in range(4):
+                head_rates[m] = (ahead[m] - behind[m]) * velocity[0] / (2 * RATE_STEP)
+        track = slots[track_slots[k]] if track_slots[k] >= 0 else -1
+        wr.contact_on_rails(model, s[SHEAR], s[FRICTION], law, s[HUNT_CROSSLEY], s[MINIMUM_SPEED], q, v, track,
+                            heads, head_rates, position, rotation, velocity, omega, force, torque, rail_forces,
+                            details, contacts)
+        for m in range(3):  # back to global: axes (.)
+            ahead[m], behind[m] = force[m], torque[m]
+        for m in range(3):
+            force[m] = axes[m, 0] * ahead[0] + axes[m, 1] * ahead[1] + axes[m, 2] * ahead[2]
+            torque[m] = axes[m, 0] * behind[0] + axes[m, 1] * behind[1] + axes[m, 2] * behind[2]
+        el.add_wrench(out, j, global_rotation, force, torque)
         if track >= 0:
             for m in range(4):
                 out[track + m] += rail_forces[m]

@@ -368,6 +368,17 @@ def wheelset_contact(model, shear, friction, law, hunt_crossley, minimum_speed, 
     ``rail_forces`` and ``details``, which it zeroes first; ``contacts``: (2, 9) scratch. The vehicle
     kernel (vehicle/kernel.py) and vehicle_forces both take this path."""
     wheelset_motion(reference, q, v, j, height, nominal_spin, position, rotation, velocity, omega)
+    contact_on_rails(model, shear, friction, law, hunt_crossley, minimum_speed, q, v, track, heads, head_rates,
+                     position, rotation, velocity, omega, force, torque, rail_forces, details, contacts)
+
+
+@njit(cache=True, inline="always")
+def contact_on_rails(model, shear, friction, law, hunt_crossley, minimum_speed, q, v, track, heads, head_rates,
+                     position, rotation, velocity, omega, force, torque, rail_forces, details, contacts):
+    """The contact of a wheelset whose motion is given in its track frame (``position`` relative to the
+    nominal height, as wheelset_motion gives it on straight track): its rail heads ``heads``/``head_rates``
+    moved by its track-mass coordinates at ``track`` (-1: rigid track), then one_wheelset into ``force``,
+    ``torque`` (track frame), ``rail_forces`` and ``details``, which it zeroes first."""
     if track >= 0:  # the rail heads ride on the track masses
         for m in range(4):
             heads[m] += q[track + m]
