@@ -52,8 +52,8 @@ CHANNELS: tuple[Channel, ...] = (
     Channel("floor_{point}_a{axis}_mps2", "m/s^2",
             "floor acceleration in the carbody frame, static 1 g removed (EN 12299 measuring point; with a "
             "flexible carbody the elastic modes at the point added)", "a body sensor at the point"),
-    Channel("{body}_lateral_rel_m", "m", "lateral displacement relative to the track frame at its arc length",
-            _RECORDS),
+    Channel("{body}_lateral_rel_m", "m", "lateral displacement relative to the design centre line at its arc "
+            "length (not to the irregular rails: see wheelset{wheelset}_lateral_to_rails_m)", _RECORDS),
     Channel("{body}_vertical_rel_m", "m", "vertical displacement relative to the track, from the settled start",
             _RECORDS),
     Channel("{body}_roll_rel_rad", "rad", "roll relative to the track", _RECORDS),
@@ -102,6 +102,16 @@ CHANNELS: tuple[Channel, ...] = (
     Channel("wheelset{wheelset}_{side}_longitudinal_creepage", "1", "longitudinal creepage xi", _WHEELS, "xi"),
     Channel("wheelset{wheelset}_{side}_lateral_creepage", "1", "lateral creepage eta", _WHEELS, "eta"),
     Channel("wheelset{wheelset}_{side}_spin_creepage_per_m", "1/m", "spin creepage", _WHEELS, "spin"),
+    Channel("wheelset{wheelset}_{side}_shift_to_rail_m", "m",
+            "the wheel's lateral shift relative to its own rail head (irregularities and track mass included), "
+            "towards its flange positive, as the contact sees it (with the axle's r0 roll)", _WHEELS, "rail_shift_m"),
+    Channel("wheelset{wheelset}_lateral_to_rails_m", "m",
+            "the wheelset's lateral shift relative to the actual rails' centre line, left positive (half the "
+            "difference of its wheels' shift_to_rail)", _WHEELS),
+    Channel("wheelset{wheelset}_{side}_flangeway_clearance_m", "m",
+            "lateral shift left before the wheel's flange touches: the shift at which the rigid contact of the "
+            "profiles jumps onto the flange, less shift_to_rail (0 or less: flange contact; profile contact "
+            "only)", _WHEELS),
 )
 
 BY_PATTERN = {channel.pattern: channel for channel in CHANNELS}

@@ -76,12 +76,17 @@ def _parser() -> argparse.ArgumentParser:
     _add_overrides(run, "scenario.speed='100 km/h'")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
 
-    compare = commands.add_parser("compare", help="run a study: variants, sweeps and seeds of a scenario")
-    compare.add_argument("study", type=Path, help="scenario YAML with variants:, sweep: and/or seeds:")
+    compare = commands.add_parser("compare", help="run a study (variants, sweeps and seeds of a scenario), or "
+                                  "compare finished results")
+    compare.add_argument("inputs", type=Path, nargs="+", metavar="STUDY|FOLDER",
+                         help="a scenario YAML with variants:, sweep: and/or seeds:; or two or more finished "
+                         "folders of `railsim run` or `railsim compare` (nothing is run)")
+    compare.add_argument("--channels", nargs="+", default=(), metavar="PATTERN",
+                         help="with folders: overlay these channels (glob patterns) and their PSDs")
     compare.add_argument("-o", "--output", type=Path, required=True, help="results folder")
     compare.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
     compare.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
-    _add_overrides(compare, "scenario.duration=10")
+    _add_overrides(compare, "scenario.duration='10 s'")
     compare.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     track = commands.add_parser("track", help="build a track: irregularities, plots, EN 13848 D1 quality figures")
@@ -313,21 +318,36 @@ def _run(arguments) -> int:
 
 
 def _compare(arguments) -> int:
+    from railsim.config import InputError
     from railsim.jobs.compare import run_study
 
     if arguments.jobs < 1:
         print("railsim compare: -j/--jobs: expected a whole number >= 1", file=sys.stderr)
         return 2
-    table = run_study(arguments.study, arguments.output, arguments.jobs, arguments.scheduler, arguments.overrides,
-                      not arguments.no_progress)
-    rows = table.to_dict("records") if hasattr(table, "to_dict") else table
+    folders = [path for path in arguments.inputs if path.is_dir()]
+    if folders:  # finished results: the tables and plots, nothing run
+        from railsim.jobs.compare_finished import compare_finished
+
+        files = [path for path in arguments.inputs if not path.is_dir()]
+        if files or arguments.overrides:
+            raise InputError(f"{(files or arguments.inputs)[0]}: give either one study file or finished folders "
+                             "(and --set only with a study)")
+        rows = compare_finished(folders, arguments.output, arguments.channels)
+    else:
+        if len(arguments.inputs) > 1 or arguments.channels:
+            raise InputError(f"{arguments.inputs[-1]}: a study is one scenario file (--channels only with finished "
+                             "folders)")
+        table = run_study(arguments.inputs[0], arguments.output, arguments.jobs, arguments.scheduler,
+                          arguments.overrides, not arguments.no_progress)
+        rows = table.to_dict("records") if hasattr(table, "to_dict") else table
     for row in rows:
         values = "" if not row["status"].startswith("ok") else (
             f"N_MV {row['N_MV']:.2f}  Wz lat {row['Wz_lateral']:.2f}  Wz vert {row['Wz_vertical']:.2f}  "
             f"(Y/Q)2m {row['y_over_q_2m_p99_85']:.3f}"
             + ("" if row.get("safety_passed") is not False else "  EN 14363 LIMIT EXCEEDED"))
         _say(f"{row['case']:<40} {row['status']:<14} {values}{row['error']}")
-    _say(f"results in {arguments.output}/ (comparison.csv, comparison.html, summary.json, one folder per case)")
+    _say(f"results in {arguments.output}/ (comparison.csv, comparison.html, summary.json"
+         + (")" if folders else ", one folder per case)"))
     lost = [row["case"] for row in rows if row["status"] == "lost"]
     if lost:
         log.error(f"{len(lost)} case(s) lost with the Dask workers, not run: {', '.join(lost)}; "

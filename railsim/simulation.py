@@ -28,6 +28,7 @@ from railsim.config.build import (
     build_irregularities,
     contact_model,
     contact_parameters,
+    flange_contact_shift_of,
     rails_function,
     vehicle_parameters,
 )
@@ -322,7 +323,8 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
             wheel_records = kernel.recorded_wheels(end)
     elif stop is None and (not wheel_records or end > wheel_records[-1][0] + 0.5 * step):
         record(mbs, end)
-    channels, units, solver_rate = _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
+    channels, units, solver_rate = _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step,
+                                             flange_contact_shift_of(scenario.vehicle))
     simulated = float(channels["time_s"][-1]) if len(channels["time_s"]) else 0.0
     plot_series: dict = {}
     summary = _summary(scenario, params, channels, simulated, wall, irregularities, solver_rate,
@@ -440,8 +442,9 @@ def air_circuit_channels(kernel, states) -> list:
     return out
 
 
-def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step):
-    """Output channels at the output rate, and the solver-rate wheel forces for the safety assessment."""
+def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step, flange_shift=None):
+    """Output channels at the output rate, and the solver-rate wheel forces for the safety assessment.
+    ``flange_shift``: the flangeway clearance of the centred wheelset, m (None: no flange, conical wheels)."""
     mbs = model.mbs
     channels, units = {}, {}
     rot = mbs.GetSensorStoredData(sensors["carbody_rot"])
@@ -508,6 +511,13 @@ def _channels(model, sensors, spring_sensors, wheel_records, rate, frames, step)
                 for entry in catalogue.WHEEL_CHANNELS:
                     put(channels, units, entry.pattern, per_wheel[:, 2 * k + s, DETAILS.index(entry.detail)],
                         wheelset=k + 1, side=side)
+        shifts = per_wheel[:, :, DETAILS.index("rail_shift_m")]  # each wheel's towards its flange
+        for k in range(len(model.wheelsets)):
+            put(channels, units, "wheelset{wheelset}_lateral_to_rails_m",
+                0.5 * (shifts[:, 2 * k] - shifts[:, 2 * k + 1]), wheelset=k + 1)
+            for s, side in enumerate(("left", "right")) if flange_shift is not None else ():
+                put(channels, units, "wheelset{wheelset}_{side}_flangeway_clearance_m",
+                    flange_shift - shifts[:, 2 * k + s], wheelset=k + 1, side=side)
     return channels, units, solver_rate
 
 

@@ -127,3 +127,30 @@ def test_the_curve_body_has_no_line_from_the_frame_table(tmp_path):
     sos = signal.butter(4, 150.0, "highpass", fs=1000.0, output="sos")
     high = max(float(np.sqrt(np.mean(signal.sosfiltfilt(sos, q) ** 2))) for q in wheels)
     assert 1.0 < high < 1e-3 * min(summary["static_wheel_loads_n"]), high
+
+
+@pytest.mark.slow
+def test_in_the_curve_the_outer_wheels_run_closest_to_their_flanges(tmp_path):
+    # the curve example's body (a left curve: the right rail outer) at 150 km/h, cant deficiency 71 mm: the
+    # wheelsets run out towards the outer rail, short of flange contact. Their shift to the design line follows
+    # the alignment too (the issue: -11.7 mm read as flange contact); to the rails it stays within the clearance
+    from railsim.jobs.run import run_scenario
+    from railsim.results import read_timeseries
+
+    run_scenario(ROOT / "examples" / "irico_dmu_curve_r1200.yaml", tmp_path, [
+        "scenario.duration=22 s", 'scenario.output.channels=["wheelset*", "track_arc_length_m"]'], progress=False)
+    channels, _ = read_timeseries(tmp_path / "timeseries.h5")
+    arc = channels["track_arc_length_m"]
+    body = (arc > 435.0) & (arc < 1205.0)
+    for k in range(1, 5):
+        outer = channels[f"wheelset{k}_right_flangeway_clearance_m"][body]
+        inner = channels[f"wheelset{k}_left_flangeway_clearance_m"][body]
+        flange = channels[f"wheelset{k}_right_flange_normal_force_n"][body]
+        assert np.max(flange) == 0.0 and 0.0 < np.min(outer) < np.min(inner)
+        design = channels[f"wheelset{k}_lateral_rel_m"][body]
+        rails = channels[f"wheelset{k}_lateral_to_rails_m"][body]
+        assert np.mean(rails) < -1e-4  # outwards, to the right
+        assert np.ptp(design) > np.ptp(rails)  # the design line sees the alignment as well
+        # to the design line beyond the 6.26 mm clearance (measured -9.4 to -11.9 mm), to the rails short of it
+        # (measured -3.9 to -6.0 mm)
+        assert np.min(design) < -6.5e-3 < np.min(rails)

@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 from railsim import results
+from railsim.cli import main
 from railsim.jobs.compare import expand_cases, parameter_columns, run_study
+from railsim.jobs.compare_finished import changed_values
 from railsim.safety.assessment import QUANTITY_ORDER
 from tests.conftest import ROOT
 
@@ -41,12 +43,14 @@ def fake_run(scenario, resolved, folder, progress=False, extra=None) -> dict:
     en14363 = {key: {"value": 0.001 * seed * scenario.speed, "where": "wheelset1_left"} for key in QUANTITY_ORDER}
     en14363.update(limits={"y_over_q_2m_p99_85": 0.8, "sum_y_2m_p99_85_n": 60e3},
                    within_limits={"y_over_q_2m_p99_85": True, "sum_y_2m_p99_85_n": True}, passed=True)
-    summary = {"complete": True, "message": "completed", "speed_mps": scenario.speed,
+    results.write_yaml(folder / "scenario.resolved.yaml", resolved)
+    summary = {"complete": True, "message": "completed", "speed_mps": scenario.speed, "simulated_time_s": 2.0,
                "comfort": {"centre": indices}, "safety": {"en14363": en14363}, **(extra or {})}
     noise = np.random.default_rng(seed).normal(size=(2, 400))
     results.write_timeseries(folder / "timeseries.h5", {"time_s": np.arange(400) / 200.0, "floor_centre_ay_mps2":
                                                        noise[0], "floor_centre_az_mps2": noise[1]},
                              {"time_s": "s"}, {"complete": True})
+    (folder / "report.html").write_text("<html></html>")
     results.write_json(folder / "summary.json", summary)
     return summary
 
@@ -70,6 +74,7 @@ def test_values_in_several_units_or_bare_are_shown_in_si(write):
     assert sorted(set(speed.values.values())) == pytest.approx([80 / 3.6, 25.0, 30.0])
 
 
+@pytest.mark.slow
 def test_the_tables_carry_the_columns_and_the_statistics_over_seeds(write, tmp_path):
     out = tmp_path / "study"
     run_study(write("s.yaml", STUDY), out, run=fake_run, progress=False)
@@ -95,6 +100,7 @@ def test_the_tables_carry_the_columns_and_the_statistics_over_seeds(write, tmp_p
     assert (out / "comparison_indices.png").stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_a_study_without_seeds_writes_no_seed_table(write, tmp_path):
     out = tmp_path / "study"
     text = STUDY.replace("seeds: [1, 2, 3]\n", "")
@@ -106,3 +112,57 @@ def test_a_study_without_seeds_writes_no_seed_table(write, tmp_path):
     run_study(write("s.yaml", text), out, run=run, progress=False)
     assert not (out / "comparison_seeds.csv").exists() and len(read(out / "comparison.csv")) == 4
     assert not math.isnan(float(read(out / "comparison.csv")[0]["N_MV"]))
+
+
+def test_changed_values_of_resolved_inputs():
+    trees = [{"scenario": {"speed": "80 km/h", "track": {"seed": 1}, "same": 3}},
+             {"scenario": {"speed": "100 km/h", "track": {"seed": 2}, "same": 3, "extra": "x"}}]
+    assert changed_values(trees) == [{"scenario.speed": "80 km/h", "scenario.track.seed": 1, "scenario.extra": None},
+                                     {"scenario.speed": "100 km/h", "scenario.track.seed": 2, "scenario.extra": "x"}]
+
+
+@pytest.fixture(scope="module")
+def finished(tmp_path_factory):
+    """A finished study of fake runs (its folder)."""
+    root = tmp_path_factory.mktemp("finished")
+    (root / "s.yaml").write_text(STUDY)
+    run_study(root / "s.yaml", root / "study", run=fake_run, progress=False)
+    return root / "study"
+
+
+@pytest.mark.slow
+def test_finished_results_are_compared_without_running(finished, tmp_path):
+    # a study's case folders, and two of them given as run folders: the same rows, nothing run
+    study_rows = {row["case"]: row for row in read(finished / "comparison.csv")}
+    assert main(["compare", str(finished), "-o", str(tmp_path / "again"), "--channels", "floor_centre_a?_mps2"]) == 0
+    again = {row["case"]: row for row in read(tmp_path / "again" / "comparison.csv")}
+    assert again.keys() == study_rows.keys()
+    for name, row in again.items():  # the changed values found from the resolved inputs, in the units written
+        assert row["N_MV"] == study_rows[name]["N_MV"] and row["seed"] == study_rows[name]["seed"]
+        assert float(row["scenario.speed [km/h]"]) == float(study_rows[name]["scenario.speed [km/h]"])
+        assert row["scenario.vehicle.carbody.mass [t]"] == study_rows[name]["scenario.vehicle.carbody.mass [t]"]
+    assert len(read(tmp_path / "again" / "comparison_seeds.csv")) == 4
+    assert (tmp_path / "again" / "comparison_channels.png").stat().st_size > 10_000
+    html = (tmp_path / "again" / "comparison.html").read_text()
+    assert "/report.html" in html and "Channels overlaid" in html  # links to the runs' own reports
+    two = sorted(finished.glob("light__*seed1"))
+    assert main(["compare", *map(str, two), "-o", str(tmp_path / "two")]) == 0
+    rows = read(tmp_path / "two" / "comparison.csv")
+    assert [float(row["scenario.speed [km/h]"]) for row in rows] == [100.0, 80.0]
+    assert "seed" not in rows[0] and "scenario.vehicle.carbody.mass [t]" not in rows[0]  # the same in both
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("problem, message", [
+    ("one", "finished run(s); a comparison needs two or more"),
+    ("not a folder of results", "not a results folder of `railsim run` or `railsim compare`"),
+    ("a study and a folder", "give either one study file or finished folders"),
+    ("no channel", "matches no channel")])
+def test_bad_finished_comparisons_say_so(problem, message, finished, tmp_path, capsys):
+    cases = sorted(path for path in finished.iterdir() if path.is_dir())
+    arguments = {"one": [cases[0]], "not a folder of results": [cases[0], tmp_path],
+                 "a study and a folder": [cases[0], finished.parent / "s.yaml"],
+                 "no channel": [cases[0], cases[1], "--channels", "nothing_*"]}[problem]
+    assert main(["compare", *map(str, arguments), "-o", str(tmp_path / "cmp")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert message in err and "Traceback" not in err and len(err.splitlines()) == 1

@@ -40,7 +40,7 @@ from railsim.vehicle.parameters import (
     VerticalDamper,
     YawDamper,
 )
-from railsim.wheelrail import Layout, WheelsetOnTrack, contact_table, load
+from railsim.wheelrail import Layout, WheelsetOnTrack, contact_table, flange_contact_shift, load
 from railsim.wheelrail.elastic import ContactModel
 from railsim.wheelrail.elastic import contact_model as _strip_model
 from railsim.wheelrail.forces import ContactParameters
@@ -227,6 +227,19 @@ def profile_contact_model(spec) -> ContactModel:
 def contact_table_of(spec):
     """The contact geometry table of the vehicle's profile pair (cached per process)."""
     return _contact_table(*_contact_key(spec))
+
+
+def flange_contact_shift_of(spec) -> float | None:
+    """The flangeway clearance of the vehicle's centred wheelset, m (wheelrail.flange_contact_shift, cached
+    per process); None for conical wheels (no flange)."""
+    if spec.contact.model == "conical":
+        return None
+    return _flange_shift(*_contact_key(spec))
+
+
+@functools.lru_cache(maxsize=8)
+def _flange_shift(wheel, rail, gauge, flange_back, radius, inclination) -> float:
+    return flange_contact_shift(_pair(wheel, rail, gauge, flange_back, radius, inclination))
 
 
 def contact_parameters(spec, creep_law: str | None = None) -> ContactParameters:

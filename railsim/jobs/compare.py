@@ -338,7 +338,7 @@ def parameter_columns(cases: list[Case]) -> list[ParameterColumn]:
         if not quantity:
             columns.append(ParameterColumn(key, "", {name: entry["value"] for name, entry in found.items()}, swept))
             continue
-        written = {written_unit(entry["value"]) for entry in found.values()}
+        written = {_written_unit(entry["value"]) for entry in found.values()}
         if len(written) == 1 and "" not in written:  # one unit, as the user wrote it
             unit = written.pop()
             values = {name: to_si(entry["value"], unit) for name, entry in found.items()}
@@ -347,6 +347,14 @@ def parameter_columns(cases: list[Case]) -> list[ParameterColumn]:
             values = {name: float(entry["si"]) for name, entry in found.items()}
         columns.append(ParameterColumn(key, unit, values, swept))
     return columns
+
+
+def _written_unit(value) -> str:
+    """The unit a value was written with, "" for a bare number or anything that is not a quantity's text."""
+    try:
+        return written_unit(value)
+    except UnitError:
+        return ""
 
 
 def _written_by_a_run(name: str) -> bool:

@@ -6,6 +6,8 @@ Plots only; runs no physics (railsim.jobs.compare measures the air springs on th
 from __future__ import annotations
 
 import math
+import os
+from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure  # no pyplot: the user's backend and figures stay as they are
@@ -18,11 +20,11 @@ from railsim.safety import flat_verdicts
 from railsim.safety.assessment import _LABELS
 
 
-def _psd_plot(cases, rows, output):
+def _psd_plot(cases, rows, output, folders):
     figure = Figure(figsize=(9, 7))
     axes = figure.subplots(2, 1, sharex=True)
     for case, row in zip(cases, rows):
-        path = output / case.name / "timeseries.h5"
+        path = folders.get(case.name, output / case.name) / "timeseries.h5"
         if not row["status"].startswith("ok") or not path.exists():
             continue
         channels, _ = read_timeseries(path)
@@ -137,16 +139,20 @@ def _air_spring_plot(curves, output):
     return True
 
 
-def write_comparison(cases, rows, columns, output, study_path=None, air_springs=None, seeds=None):
+def write_comparison(cases, rows, columns, output, study_path=None, air_springs=None, seeds=None, folders=None,
+                     extra_images=()):
     """comparison.html and its plots from the study's rows. ``columns``: the changed values
     (railsim.jobs.compare.ParameterColumn), shown after the case; ``air_springs`` is {name: (frequency Hz,
     K_dyn N/m, loss angle deg)} of the variants' air springs on the rig (railsim.jobs.compare runs them;
-    none: no panel); ``seeds``: (header, rows) of the statistics over seeds (compare.seed_statistics)."""
+    none: no panel); ``seeds``: (header, rows) of the statistics over seeds (compare.seed_statistics);
+    ``folders``: {case name: its run folder} where the runs are not DIR/<case> (finished results compared);
+    ``extra_images``: more figures already in DIR (comparison_channels.png)."""
     from railsim.report import page
     from railsim.results import software_versions
 
     images = []
-    _psd_plot(cases, rows, output)
+    folders = {name: Path(folder) for name, folder in (folders or {}).items()}
+    _psd_plot(cases, rows, output, folders)
     images.append("comparison_psd.png")
     parameter_keys = [column.title for column in columns]
     if _index_plot(rows, columns, output):
@@ -160,8 +166,9 @@ def write_comparison(cases, rows, columns, output, study_path=None, air_springs=
 
     def cell(value, row, key):
         verdict = row.get(f"{key}_ok", row.get(key) if key == "safety_passed" else None)
-        if key == "case" and (output / str(value) / "report.html").exists():  # a link to the case's own report
-            link = f"{page.escape(value)}/report.html"
+        report_file = folders.get(str(value), output / str(value)) / "report.html" if key == "case" else None
+        if report_file is not None and report_file.exists():  # a link to the case's own report
+            link = page.escape(os.path.relpath(report_file, output))
             return page.Cell(f'<a href="{link}">{page.escape(value)}</a>', raw=True)
         if isinstance(value, bool):
             return page.Cell("yes" if value else "NO", verdict)
@@ -219,6 +226,9 @@ def write_comparison(cases, rows, columns, output, study_path=None, air_springs=
                 "comparison_air_springs.png": ("Air springs of the variants",
                                                "Dynamic stiffness K_dyn [N/mm] and loss angle [deg] of each variant's "
                                                "air spring on the virtual rig (±10 mm) against frequency [Hz].")}
+    captions["comparison_channels.png"] = ("Channels overlaid", "The chosen channels of every run in time (left) "
+                                           "and their Welch PSDs (right), one line per run, with their units.")
+    images += list(extra_images)
     for name in images:
         heading, caption = captions[name]
         report.section(heading, page.figure(output / name, caption))

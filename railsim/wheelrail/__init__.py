@@ -13,7 +13,7 @@ _WHERE = {
     "fastsim": "creep", "kalker_coefficients": "creep", "linear_forces": "creep", "polach": "creep",
     "shen_hedrick_elkins": "creep",
     "ContactTable": "geometry", "Layout": "geometry", "WheelsetOnTrack": "geometry", "contact_table": "geometry",
-    "equivalent_conicity": "geometry",
+    "equivalent_conicity": "geometry", "flange_contact_shift": "geometry",
     "CREEP_LAWS": "laws", "LAWS": "laws", "CreepLaw": "laws",
     "contact_modulus": "normal", "hertz": "normal", "hertz_stiffness": "normal",
     "Profile": "profiles", "ProfileError": "profiles", "builtin": "profiles", "circular_rail": "profiles",

@@ -362,6 +362,50 @@ def contact_table(pair: WheelsetOnTrack, y_max: float = 0.015, step: float = 1e-
     return ContactTable(np.array(ys), np.array(z), np.array(roll), list(left), list(right), pair.layout)
 
 
+def flange_contact_shift(pair: WheelsetOnTrack, angle: float = 0.6, y_max: float = 0.02, step: float = 5e-4,
+                         iterations: int = 20) -> float:
+    """The lateral shift of the wheelset at which its left wheel's rigid contact reaches the flange.
+
+    The flangeway clearance of the centred wheelset: the smallest shift to the left at which the touching
+    contact of the left wheel has a contact angle of at least ``angle`` (the flange; S1002 tread contacts stay below
+    0.2 rad, flange contacts above 0.7 rad), found by a scan of ``step`` and bisection to step / 2**iterations.
+
+    Parameters
+    ----------
+    pair : WheelsetOnTrack
+        The profiles in their layout (symmetric: the right wheel's clearance is the same to the right).
+    angle : float, optional
+        Contact angle that marks flange contact, rad (default 0.6, as the strip model's flange split).
+    y_max : float, optional
+        Largest shift searched, m.
+    step : float, optional
+        Scan step, m.
+    iterations : int, optional
+        Bisection steps.
+
+    Returns
+    -------
+    float
+        The shift, m; NaN when no shift up to ``y_max`` reaches the flange.
+    """
+
+    def on_flange(y: float) -> bool:
+        return pair.contacts(y)[2][+1][0].contact_angle >= angle  # the touching contact (a second one has a gap)
+
+    low = 0.0
+    if on_flange(low):
+        return 0.0
+    high = step
+    while not on_flange(high):
+        low, high = high, high + step
+        if high > y_max + 1e-12:
+            return float("nan")
+    for _ in range(iterations):
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if on_flange(middle) else (middle, high)
+    return high
+
+
 def equivalent_conicity(table: ContactTable, amplitudes) -> np.ndarray:
     """EN 15302 equivalent conicity of a contact table's rolling-radius difference.
 

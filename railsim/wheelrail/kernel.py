@@ -21,8 +21,10 @@ from railsim.wheelrail import creep, laws
 
 LAW_CODES = laws.compiled_codes()  # name -> code of the creep laws compiled in creep_forces (laws.LAWS)
 # per wheel (both regions together unless the name says which)
+# (rail_shift_m: the wheel's lateral shift relative to its own rail head, towards its flange positive, as the
+# contact sees it: the wheelset's shift with the axle's r0 roll for profiles, less the rail head's displacement)
 DETAILS = ("normal_force", "longitudinal_force", "lateral_force", "Y", "Q", "penetration", "flange_normal_force",
-           "contact_angle", "contact_lateral_m", "xi", "eta", "spin")
+           "contact_angle", "contact_lateral_m", "xi", "eta", "spin", "rail_shift_m")
 REGION_COLUMNS = ("normal_force", "offset", "angle", "radius", "a1", "b1", "c11", "c22", "c23")
 FASTSIM_STRIPS = laws.FASTSIM_STRIPS  # strips x elements of FASTSIM in the running simulation
 
@@ -333,6 +335,7 @@ def one_wheelset(model, shear, friction, law, hunt_crossley, minimum_speed, posi
                 details[s, 9], details[s, 10], details[s, 11] = xi, eta, spin
         details[s, 0], details[s, 1], details[s, 2] = n_total, fx_total, fy_total
         details[s, 3], details[s, 4], details[s, 5] = wheel_y, wheel_z_total, deepest
+        details[s, 12] = u
 
 
 # one_wheelset for the kernels (wheelset_contact): the same function, compiled without reference counting
