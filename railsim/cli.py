@@ -435,7 +435,9 @@ def _modes(arguments) -> int:
     else:
         _say(format_modes(summary))
         if arguments.output is not None:
-            _say(f"results in {arguments.output}/ (modes_report.html, summary.json, modes.csv, mode_NN_<name>.png)")
+            _say(f"results in {arguments.output}/ (modes_report.html, summary.json, "
+                 + ("modes_variants.csv; per variant DIR/<variant>/: modes_report.html, modes.csv, mode_NN_<name>.png)"
+                    if "variants" in summary else "modes.csv, mode_NN_<name>.png)"))
     return 0
 
 

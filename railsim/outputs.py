@@ -123,8 +123,8 @@ COMMAND_OUTPUTS = {
     "contact": ("contact_table.csv", "conicity.csv", SUMMARY_NAME, "profiles.png", "delta_r_and_contact_angles.png",
                 "conicity.png", "contact_report.html"),
     "comfort": (SUMMARY_NAME, "weighted_rms*.png", "continuous_comfort*.png", "psd*.png", "comfort_report.html"),
-    "modes": (SUMMARY_NAME, "modes.csv", "mode_[0-9][0-9]_*.png", "modes_report.html",
-              f"*/{SUMMARY_NAME}", "*/modes.csv", "*/mode_[0-9][0-9]_*.png"),
+    "modes": (SUMMARY_NAME, "modes.csv", "mode_[0-9][0-9]_*.png", "modes_report.html", "modes_variants.csv",
+              f"*/{SUMMARY_NAME}", "*/modes.csv", "*/mode_[0-9][0-9]_*.png", "*/modes_report.html"),
     "stability": (SUMMARY_NAME, "root_locus.png", "root_locus_plane.png", "speed_ramp.png", "stability_report.html"),
 }
 # The summaries' names of earlier releases (rig_summary.json, ...): still the command's own files, so that a re-run

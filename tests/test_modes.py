@@ -274,3 +274,38 @@ def test_irico_vertical_dampers_give_realistic_carbody_damping():
         assert 0.10 <= with_dampers.damping_ratio <= 0.30, mode
         assert without.damping_ratio < 0.03, mode
         assert with_dampers.frequency_hz == pytest.approx(without.frequency_hz, rel=0.05), mode
+
+
+@pytest.mark.slow
+def test_modes_across_variants_are_one_table(tmp_path, capsys):
+    # examples/irico_dmu_modes_reservoir.yaml: reservoirs of 0, 40 and 80 L. One console table and one CSV across
+    # the variants, each cell the variant's own lowest-frequency mode of that name; each variant's shapes in its
+    # own report, not on the top page. Physics: a larger reservoir softens the air springs, so the carbody bounce
+    # falls (measured 1.185, 1.032, 0.933 Hz)
+    import csv
+
+    from railsim.cli import main
+
+    out = tmp_path / "modes"
+    assert main(["modes", str(ROOT / "examples" / "irico_dmu_modes_reservoir.yaml"), "--speed", "120 km/h",
+                 "-o", str(out)]) == 0
+    console = capsys.readouterr().out
+    header = next(line for line in console.splitlines() if line.startswith("mode "))
+    assert header.split() == ["mode", "Vr0L", "Vr40L", "Vr80L"] and "variant Vr" not in console
+    with open(out / "modes_variants.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    for variant in ("Vr0L", "Vr40L", "Vr80L"):
+        with open(out / variant / "modes.csv", newline="") as handle:
+            own = list(csv.DictReader(handle))
+        first = {}
+        for mode in sorted(own, key=lambda m: float(m["frequency_hz"])):
+            first.setdefault(mode["name"], mode)
+        mine = {row["name"]: row for row in rows if row["variant"] == variant}
+        assert mine.keys() == first.keys()
+        for name, row in mine.items():
+            assert float(row["frequency_hz"]) == pytest.approx(float(first[name]["frequency_hz"]), rel=1e-9)
+        assert (out / variant / "modes_report.html").exists()
+    bounce = [float(row["frequency_hz"]) for row in rows if row["name"] == "carbody bounce"]
+    assert bounce[0] > bounce[1] > bounce[2] and 0.8 < bounce[2] < bounce[0] < 1.4
+    top = (out / "modes_report.html").read_text()
+    assert "Modes across variants" in top and "mode_01" not in top and "Vr40L/modes_report.html" in top

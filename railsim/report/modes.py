@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure  # no pyplot: the user's backend and figures stay as they are
@@ -206,6 +207,35 @@ def _modes_table(summary: dict) -> str:
                        "bodies (share of kinetic energy)", "damping"], rows)
 
 
+def _across_variants(report, summaries: list, output, folders: list) -> None:
+    """The modes report's table across variants: per mode name, each variant's frequency and damping ratio
+    (railsim.jobs.modes.modes_across), the damping marks per cell, and a link to each variant's report."""
+    import os
+
+    from railsim.jobs.modes import modes_across
+    from railsim.report import page
+
+    names = [summary["variant"] for summary in summaries]
+    rows = []
+    for row in modes_across(summaries):
+        cells = [row["name"]]
+        for name in names:
+            values = row["variants"].get(name)
+            cells.append(page.Cell("–" if values is None else f"{values['frequency_hz']:.3f} Hz, "
+                                   f"{100 * values['damping_ratio']:.1f} %",
+                                   None if values is None else _damping_verdict(values["damping_ratio"]),
+                                   numeric=True))
+        rows.append(cells)
+    links = ", ".join(f'<a href="{page.escape(os.path.relpath(Path(folder) / "modes_report.html", output))}">'
+                      f"{page.escape(name)}</a>" for name, folder in zip(names, folders))
+    report.section("Modes across variants",
+                   page.markup(page.escape("Per mode name, each variant's natural frequency and damping ratio (its "
+                                           "lowest-frequency mode of that name; modes_variants.csv holds the same). "
+                                           "Each variant's modes, bodies and mode shapes are in its own report: ")
+                               + links + "."),
+                   page.table(["mode", *names], rows))
+
+
 def write_modes_report(summaries: list, file, output, folders: list) -> None:
     """modes_report.html in ``output``: per vehicle (variant) its modes with frequencies and damping
     ratios, the low-damping marks, and the mode-shape drawings of its folder."""
@@ -225,6 +255,11 @@ def write_modes_report(summaries: list, file, output, folders: list) -> None:
                   ("states", f"{first['states']['ode2']} second-order, {first['states']['ode1']} first-order"),
                   ("variants", ", ".join(s["variant"] for s in summaries) if len(summaries) > 1 else None)]
     report.section("Inputs", page.inputs([("vehicle or scenario file", str(file))], parameters, page_software()))
+    if len(summaries) > 1:  # one table across the variants; each variant's modes and shapes in its own report
+        _across_variants(report, summaries, output, folders)
+        report.sections[1].parts.append(page.paragraph(DAMPING_NOTE, "note"))
+        report.write(output / "modes_report.html")
+        return
     for summary, folder in zip(summaries, folders):
         title = "Modes" + (f": variant {summary['variant']}" if "variant" in summary else "")
         low = [m["name"] for m in summary["modes"] if m["damping_ratio"] < LOW_DAMPING]
