@@ -7,6 +7,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import bench_case_cost  # noqa: E402
 import bench_connector  # noqa: E402
 import bench_kernel  # noqa: E402
 import bench_native  # noqa: E402
@@ -31,11 +32,13 @@ def main() -> None:
     kernel = bench_kernel.main(repeats=7)
     print("== track frames: the readable path's look-ups on a curved layout")
     track = bench_track.main(repeats=7)
+    print("== a study case's fixed cost: a 1 s run in a warm process, with and without plots")
+    case_cost = bench_case_cost.main(repeats=5)
     print("== vehicle: reference run vs built-in skeleton")
     vehicle = bench_vehicle.main(60.0, runs=5)
     out = Path(__file__).resolve().parent / "out" / "bench.json"
     write_json(out, {"connector": connector, "rig_study": study, "wheelrail": wheelrail, "native": native,
-                     "kernel": kernel, "track": track, "vehicle": vehicle,
+                     "kernel": kernel, "track": track, "case_cost": case_cost, "vehicle": vehicle,
                      "software": software_versions()})
     print(f"written {out}")
 

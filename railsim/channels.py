@@ -110,8 +110,8 @@ CHANNELS: tuple[Channel, ...] = (
             "difference of its wheels' shift_to_rail)", _WHEELS),
     Channel("wheelset{wheelset}_{side}_flangeway_clearance_m", "m",
             "lateral shift left before the wheel's flange touches: the shift at which the rigid contact of the "
-            "profiles jumps onto the flange, less shift_to_rail (0 or less: flange contact; profile contact "
-            "only)", _WHEELS),
+            "profiles reaches the flange root (contact angle 0.6 rad), less shift_to_rail (0 or less: flange "
+            "contact; profile contact only)", _WHEELS),
 )
 
 BY_PATTERN = {channel.pattern: channel for channel in CHANNELS}

@@ -89,6 +89,15 @@ def _parser() -> argparse.ArgumentParser:
     _add_overrides(compare, "scenario.duration='10 s'")
     compare.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+    sensitivity = commands.add_parser("sensitivity", help="global sensitivity (Morris or Sobol') of outputs to "
+                                      "parameter ranges")
+    sensitivity.add_argument("spec", type=Path, help="scenario YAML with a sensitivity: block (docs/study.md)")
+    sensitivity.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    sensitivity.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
+    sensitivity.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+    _add_overrides(sensitivity, "scenario.duration='10 s'")
+    sensitivity.add_argument("--no-progress", action="store_true", help="no progress bar")
+
     track = commands.add_parser("track", help="build a track: irregularities, plots, EN 13848 D1 quality figures")
     track.add_argument("track", type=Path, help="track YAML (see tracks/*.yaml)")
     track.add_argument("-o", "--output", type=Path, required=True, help="results folder")
@@ -356,6 +365,26 @@ def _compare(arguments) -> int:
     return 1 if failed else 0
 
 
+def _sensitivity(arguments) -> int:
+    from railsim.jobs.sensitivity import run_sensitivity
+
+    if arguments.jobs < 1:
+        print("railsim sensitivity: -j/--jobs: expected a whole number >= 1", file=sys.stderr)
+        return 2
+    summary = run_sensitivity(arguments.spec, arguments.output, arguments.jobs, arguments.scheduler,
+                              arguments.overrides, not arguments.no_progress)
+    first = "mu_star" if summary["method"] == "morris" else "ST"
+    for output, rows in summary["indices"].items():
+        ranked = ", ".join(f"{row['parameter'].rsplit('.', 1)[-1]} {row[first]:.3g} ± {row[first + '_conf']:.2g}"
+                           for row in rows)
+        _say(f"{output:<24} {first}: {ranked}")
+    for output, note in summary["not_analysed"].items():
+        _say(f"{output:<24} {note}")
+    _say(f"results in {arguments.output}/ (sensitivity.html, sensitivity.csv, samples.csv, summary.json, one folder "
+         "per case)")
+    return 0 if summary["complete"] else 1
+
+
 def _track(arguments) -> int:
     from railsim.jobs.track import run_track
 
@@ -596,7 +625,8 @@ def _logging(command: str, quiet: bool, verbose: bool):
 
 
 # the commands whose -o is a results folder (railsim.outputs.COMMAND_OUTPUTS: what each writes there)
-FOLDER_COMMANDS = ("run", "compare", "rig", "fit", "track", "contact", "comfort", "modes", "stability")
+FOLDER_COMMANDS = ("run", "compare", "sensitivity", "rig", "fit", "track", "contact", "comfort", "modes",
+                   "stability")
 
 
 def main(argv=None) -> int:
@@ -615,7 +645,8 @@ def main(argv=None) -> int:
     quiet, verbose = getattr(arguments, "quiet", False), getattr(arguments, "verbose", False)
     if quiet and verbose:
         parser.error("-q/--quiet and -v/--verbose exclude each other")
-    handlers = {"validate": _validate, "rig": _rig, "fit": _fit, "run": _run, "compare": _compare, "track": _track,
+    handlers = {"validate": _validate, "rig": _rig, "fit": _fit, "run": _run, "compare": _compare,
+                "sensitivity": _sensitivity, "track": _track,
                 "contact": _contact, "comfort": _comfort, "modes": _modes, "stability": _stability,
                 "animate": _animate, "examples": _examples}
     command = arguments.command

@@ -710,6 +710,6 @@ def run_resolved(scenario: ScenarioInput, resolved: dict, output_dir, progress: 
                                                                       floor[f"floor_{name}_az_mps2"])])
     from railsim.report.run import write_report
 
-    write_report(result, summary, output)
+    write_report(result, summary, output, scenario.output.plots)
     results.write_json(output / "summary.json", summary)  # last: its presence marks a finished folder
     return summary

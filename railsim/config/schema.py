@@ -1270,6 +1270,9 @@ class OutputInput(Strict):
     sample_rate: Annotated[Frequency, Field(ge=100, le=1e5)] = 200.0
     # glob patterns of the channels to write
     channels: list[str] = Field(default_factory=lambda: ["*"], max_length=1000)
+    # the report's plots (PNG files); false: report.html with its tables alone, the most of a short case's fixed
+    # cost in a large study (docs/study.md)
+    plots: bool = True
 
 
 MAX_SOLVER_STEPS = 1e8  # one run: about a day of wall time at the reference speed

@@ -609,9 +609,24 @@ def run_study(path, output_dir, jobs: int = 1, scheduler: str | None = None, ove
     interrupt or a loss).
     """
     cases = expand_cases(path, overrides)
+    records = run_cases(cases, output_dir, jobs, scheduler, run, progress, lost_worker_timeout,
+                        check=lambda case: _check_channels(case, path, overrides), air_springs=True)
+    return _tables(cases, records, Path(output_dir), path, records.pop(_RIG_KEY, ({}, {})))
+
+
+_RIG_KEY = "\0rig"  # run_cases' records: the air-spring panel's (panels, outcomes), under a name no case has
+
+
+def run_cases(cases: list[Case], output_dir, jobs: int = 1, scheduler: str | None = None, run=None,
+              progress: bool = True, lost_worker_timeout: float = LOST_WORKER_TIMEOUT_S, check=None,
+              air_springs: bool = False, desc: str = "study") -> dict:
+    """Run the cases that are not finished into DIR/<case>/ (local processes or a Dask cluster, resumable);
+    returns each case's record {status, error, summary, ...} by name. ``check(case)`` runs before the first
+    case (bad input said before anything runs); ``air_springs`` adds the comparison page's rig tests (their
+    (panels, outcomes) under the record key _RIG_KEY)."""
     output = Path(output_dir)
     output.mkdir(parents=True, exist_ok=True)
-    records = {}
+    records: dict = {}
     pending = []
     for case in cases:
         done = _finished(case, output)
@@ -619,12 +634,12 @@ def run_study(path, output_dir, jobs: int = 1, scheduler: str | None = None, ove
             records[case.name] = done
         else:
             pending.append(case)
-    if pending and run is None:  # an output pattern matching no channel is bad input: say so before any case runs
-        _check_channels(pending[0], path, overrides)
-    panels = air_spring_tasks(cases)
+    if pending and run is None and check is not None:  # e.g. an output pattern matching no channel: said first
+        check(pending[0])
+    panels = air_spring_tasks(cases) if air_springs else {}
     rig_tasks = [task for tasks in panels.values() for task in tasks]
     rig_outcomes: dict = {}
-    bar = tqdm(total=len(pending), unit="case", desc="study", disable=None if progress else True, leave=False)
+    bar = tqdm(total=len(pending), unit="case", desc=desc, disable=None if progress else True, leave=False)
     try:
         with interrupt.polled():  # a signal stops launching cases; the tables are still written
             if pending and scheduler:
@@ -636,6 +651,14 @@ def run_study(path, output_dir, jobs: int = 1, scheduler: str | None = None, ove
         bar.close()
     for case in cases:  # whatever the way out, every case has a row
         records.setdefault(case.name, _stopped(case, "not run", _interrupted_words() if interrupt.requested() else ""))
+    if air_springs:
+        records[_RIG_KEY] = (panels, rig_outcomes)
+    return records
+
+
+def _tables(cases, records, output: Path, path, rig) -> object:
+    """comparison.csv, comparison_seeds.csv, summary.json and comparison.html of a study's records; the table."""
+    panels, rig_outcomes = rig
     columns = parameter_columns(cases)
     rows = [_row(case, records[case.name], columns) for case in cases]
     parameter_keys = [column.title for column in columns]

@@ -37,7 +37,14 @@ def _plot(path, panels, title):
     save_figure(figure, path)
 
 
-def write_report(result, summary, output):
+def write_report(result, summary, output, plots: bool = True):
+    """report.html of a run, with its plots as PNG files beside it (``plots`` False: the tables alone, in about a
+    tenth of the time: scenario.output.plots)."""
+    _page(result, summary, output, _figures(result, output) if plots else [])
+
+
+def _figures(result, output) -> list[str]:
+    """The run's plots, written into ``output``; their file names."""
     c = result.channels
     t = c["time_s"]
     images = []
@@ -74,8 +81,11 @@ def write_report(result, summary, output):
         images.append("air_springs.png")
     wheelsets = [k for k in range(1, len(c) + 1) if f"wheelset{k}_lateral_rel_m" in c]
     if wheelsets:
+        to_rails = all(f"wheelset{k}_lateral_to_rails_m" in c for k in wheelsets)
+        key = "wheelset{}_lateral_to_rails_m" if to_rails else "wheelset{}_lateral_rel_m"
+        lateral = [(f"ws{k}", t, c[key.format(k)] * 1e3) for k in wheelsets]
         _plot(output / "wheelsets.png", [
-            ("lateral to the track [mm]", [(f"ws{k}", t, c[f"wheelset{k}_lateral_rel_m"] * 1e3) for k in wheelsets]),
+            ("lateral to the rails [mm]" if to_rails else "lateral to the design line [mm]", lateral),
             ("Q [kN]", [(f"ws{k} {side}", t, c[f"wheelset{k}_{side}_Q_n"] / 1e3) for k in wheelsets
                         for side in ("left", "right") if f"wheelset{k}_{side}_Q_n" in c]),
             ("Y [kN]", [(f"ws{k} {side}", t, c[f"wheelset{k}_{side}_Y_n"] / 1e3) for k in wheelsets
@@ -92,8 +102,7 @@ def write_report(result, summary, output):
         plot_continuous_comfort(continuous[worst], output / "continuous_comfort.png",
                                 f"EN 12299 continuous comfort at the {worst} floor point, with the scale's bands")
         images.append("continuous_comfort.png")
-
-    _page(result, summary, output, images)
+    return images
 
 
 def _safety_plot(path, series) -> None:
@@ -309,6 +318,9 @@ def _page(result, summary, output, images) -> None:
     for name in images:
         heading, caption = PLOT_CAPTIONS.get(name, (name, ""))
         report.section(heading, page.figure(output / name, caption))
+    if not images:
+        report.section("Plots", page.paragraph("No plots: scenario.output.plots is false (the time series are in "
+                                               "timeseries.h5).", "note"))
     report.write(output / "report.html")
 
 
