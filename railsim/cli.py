@@ -98,6 +98,14 @@ def _parser() -> argparse.ArgumentParser:
     _add_overrides(sensitivity, "scenario.duration='10 s'")
     sensitivity.add_argument("--no-progress", action="store_true", help="no progress bar")
 
+    optimise = commands.add_parser("optimise", help="multi-objective search (NSGA-II) of parameters: a Pareto front")
+    optimise.add_argument("spec", type=Path, help="scenario YAML with an optimise: block (docs/study.md)")
+    optimise.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    optimise.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
+    optimise.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+    _add_overrides(optimise, "scenario.duration='10 s'")
+    optimise.add_argument("--no-progress", action="store_true", help="no progress bar")
+
     track = commands.add_parser("track", help="build a track: irregularities, plots, EN 13848 D1 quality figures")
     track.add_argument("track", type=Path, help="track YAML (see tracks/*.yaml)")
     track.add_argument("-o", "--output", type=Path, required=True, help="results folder")
@@ -385,6 +393,29 @@ def _sensitivity(arguments) -> int:
     return 0 if summary["complete"] else 1
 
 
+def _optimise(arguments) -> int:
+    from railsim.jobs.optimise import run_optimisation
+
+    if arguments.jobs < 1:
+        print("railsim optimise: -j/--jobs: expected a whole number >= 1", file=sys.stderr)
+        return 2
+    summary = run_optimisation(arguments.spec, arguments.output, arguments.jobs, arguments.scheduler,
+                               arguments.overrides, not arguments.no_progress)
+    names = summary["objectives"]
+    _say(f"{summary['cases']} cases, {summary['feasible']} feasible; Pareto front ({', '.join(names)}):")
+    for point in sorted(summary["pareto_front"], key=lambda p: p["objectives"][names[0]]):
+        values = "  ".join(f"{name} {point['objectives'][name]:.4g}" for name in names)
+        settings = ", ".join(f"{key.rsplit('.', 1)[-1]} {value:.4g}" for key, value in point["parameters"].items())
+        _say(f"  {point['case']:<8} {values}   ({settings})")
+    if summary["baseline"] is not None:
+        base = "  ".join(f"{name} {summary['baseline']['objectives'][name]:.4g}" for name in names)
+        _say(f"  baseline {base}; " + ("dominated by the front" if summary["front_dominates_baseline"]
+                                       else "not dominated by the front"))
+    _say(f"results in {arguments.output}/ (optimisation.html, pareto.csv, optimisation.csv, summary.json, one "
+         "folder per case)")
+    return 0 if summary["complete"] else 1
+
+
 def _track(arguments) -> int:
     from railsim.jobs.track import run_track
 
@@ -625,8 +656,8 @@ def _logging(command: str, quiet: bool, verbose: bool):
 
 
 # the commands whose -o is a results folder (railsim.outputs.COMMAND_OUTPUTS: what each writes there)
-FOLDER_COMMANDS = ("run", "compare", "sensitivity", "rig", "fit", "track", "contact", "comfort", "modes",
-                   "stability")
+FOLDER_COMMANDS = ("run", "compare", "sensitivity", "optimise", "rig", "fit", "track", "contact", "comfort",
+                   "modes", "stability")
 
 
 def main(argv=None) -> int:
@@ -646,7 +677,7 @@ def main(argv=None) -> int:
     if quiet and verbose:
         parser.error("-q/--quiet and -v/--verbose exclude each other")
     handlers = {"validate": _validate, "rig": _rig, "fit": _fit, "run": _run, "compare": _compare,
-                "sensitivity": _sensitivity, "track": _track,
+                "sensitivity": _sensitivity, "optimise": _optimise, "track": _track,
                 "contact": _contact, "comfort": _comfort, "modes": _modes, "stability": _stability,
                 "animate": _animate, "examples": _examples}
     command = arguments.command

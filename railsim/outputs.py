@@ -116,6 +116,7 @@ COMMAND_OUTPUTS = {
     "compare": (SUMMARY_NAME, "comparison.csv", "comparison_seeds.csv", "comparison.html", "comparison_psd.png",
                 "comparison_indices.png", "comparison_air_springs.png", "comparison_channels.png"),
     "sensitivity": (SUMMARY_NAME, "sensitivity.csv", "samples.csv", "sensitivity.html", "sensitivity.png"),
+    "optimise": (SUMMARY_NAME, "optimisation.csv", "pareto.csv", "optimisation.html", "pareto.png"),
     "rig": ("rig.csv", "rig.png", "hysteresis.png", "hysteresis.csv", SUMMARY_NAME, "spec.resolved.yaml",
             "rig_report.html"),
     "fit": (SUMMARY_NAME, "fitted_air_spring.yaml", "fit.csv", "fit.png", "spec.resolved.yaml", "fit_report.html"),

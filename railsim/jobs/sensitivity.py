@@ -56,18 +56,18 @@ class Problem:
         return f"{number:.12g} {self.units[k]}" if self.units[k] else float(number)
 
 
-def _range(where, key, spec):
+def _range(where, key, spec, block: str = "sensitivity"):
     """(low, high, unit) of one parameter's range, in the unit written with low."""
     if not isinstance(spec, dict) or set(spec) != {"low", "high"}:
-        raise InputError(f"{where}: sensitivity.parameters.{key}: expected a range {{low: ..., high: ...}}, got "
+        raise InputError(f"{where}: {block}.parameters.{key}: expected a range {{low: ..., high: ...}}, got "
                          f"{excerpt(spec)}")
     try:
         unit = written_unit(spec["low"]) or written_unit(spec["high"])
         low, high = (to_si(spec[end], unit) if unit else to_si(spec[end], "") for end in ("low", "high"))
     except UnitError as error:
-        raise InputError(f"{where}: sensitivity.parameters.{key}: {error}") from None
+        raise InputError(f"{where}: {block}.parameters.{key}: {error}") from None
     if not low < high:
-        raise InputError(f"{where}: sensitivity.parameters.{key}: an empty range (low {excerpt(spec['low'])} is not "
+        raise InputError(f"{where}: {block}.parameters.{key}: an empty range (low {excerpt(spec['low'])} is not "
                          f"below high {excerpt(spec['high'])})")
     return low, high, unit
 
@@ -95,34 +95,48 @@ def load_problem(path, overrides=()) -> tuple[Problem, dict]:
     assert isinstance(samples, int)  # checked above
     if method == "sobol" and samples & (samples - 1):
         raise InputError(f"{where}: sensitivity.samples: Sobol' sampling needs a power of 2, got {samples}")
-    parameters = block.get("parameters")
-    if not isinstance(parameters, dict) or not parameters:
-        raise InputError(f"{where}: sensitivity.parameters: expected {{key.path: {{low, high}}}} with one or more keys")
-    names, units, bounds = [], [], []
-    for key, spec in parameters.items():
-        low, high, unit = _range(where, key, spec)
-        names.append(str(key))
-        units.append(unit)
-        bounds.append((low, high))
-    outputs = block.get("outputs")
-    known = seed_quantities()
-    if not isinstance(outputs, list) or not outputs:
-        raise InputError(f"{where}: sensitivity.outputs: expected a list of outputs, e.g. [N_MV, Wz_vertical]")
-    for output in outputs:
-        if output not in known:
-            raise InputError(f"{where}: sensitivity.outputs: {excerpt(output)} is not an output; expected one of "
-                             f"{', '.join(known)}")
+    names, units, bounds = parameter_ranges(where, "sensitivity", block.get("parameters"))
+    outputs = check_outputs(where, "sensitivity.outputs", block.get("outputs"))
     problem = Problem(names, units, bounds, outputs, method, samples, levels, seed)
     count = case_count(problem)
     if count > MAX_CASES:
         raise InputError(f"{where}: sensitivity: {count:,} cases; a study runs at most {MAX_CASES}")
-    # each range's ends must be values the schema takes: said now, with the key, not by every case
-    for k, key in enumerate(names):
+    check_range_ends(problem, tree, path, "sensitivity")
+    return problem, tree
+
+
+def parameter_ranges(where, block: str, parameters) -> tuple[list, list, list]:
+    """(keys, written units, (low, high) in those units) of a block's ``parameters`` ranges."""
+    if not isinstance(parameters, dict) or not parameters:
+        raise InputError(f"{where}: {block}.parameters: expected {{key.path: {{low, high}}}} with one or more keys")
+    names, units, bounds = [], [], []
+    for key, spec in parameters.items():
+        low, high, unit = _range(where, key, spec, block)
+        names.append(str(key))
+        units.append(unit)
+        bounds.append((low, high))
+    return names, units, bounds
+
+
+def check_outputs(where, key: str, outputs) -> list:
+    """``outputs``, each a result of the study table (its comfort and EN 14363 columns)."""
+    known = seed_quantities()
+    if not isinstance(outputs, list) or not outputs:
+        raise InputError(f"{where}: {key}: expected a list of outputs, e.g. [N_MV, Wz_vertical]")
+    for output in outputs:
+        if output not in known:
+            raise InputError(f"{where}: {key}: {excerpt(output)} is not an output; expected one of "
+                             f"{', '.join(known)}")
+    return list(outputs)
+
+
+def check_range_ends(problem, tree, path, block: str) -> None:
+    """Each range's ends must be values the schema takes: said now, with the key, not by every case."""
+    for k, key in enumerate(problem.names):
         for number in problem.bounds[k]:
             trial = copy.deepcopy(tree)
-            set_path(trial, key, problem.value(k, number), Where(f"{path} sensitivity {key}"))
+            set_path(trial, key, problem.value(k, number), Where(f"{path} {block} {key}"))
             validate(ScenarioSpec, trial, notes=False)
-    return problem, tree
 
 
 def case_count(problem: Problem) -> int:
@@ -161,19 +175,21 @@ def analyze(problem: Problem, x: np.ndarray, y: np.ndarray) -> list[dict]:
     return sorted(rows, key=lambda row: -row[rank])
 
 
-def build_cases(problem: Problem, tree, path, x: np.ndarray) -> list[Case]:
-    """A case per sample: the scenario with the sample's values set (written with their units)."""
+def build_cases(problem: Problem, tree, path, x: np.ndarray, prefix: str = "sample", block: str = "sensitivity",
+                width: int | None = None) -> list[Case]:
+    """A case per sample: the scenario with the sample's values set (written with their units), named
+    ``prefix`` and its index."""
     cases = []
-    width = len(str(len(x) - 1))
+    width = width or len(str(len(x) - 1))
     for index, values in enumerate(x):
         resolved = copy.deepcopy(tree)
         parameters = {}
         for k, key in enumerate(problem.names):
             value = problem.value(k, float(values[k]))
-            set_path(resolved, key, value, Where(f"{path} sensitivity {key}"))
+            set_path(resolved, key, value, Where(f"{path} {block} {key}"))
             parameters[key] = value
         plain = to_plain(resolved)
-        case = Case(f"sample{index:0{width}d}", "-", parameters, plain, input_digest(plain), resolved)
+        case = Case(f"{prefix}{index:0{width}d}", "-", parameters, plain, input_digest(plain), resolved)
         try:
             case.spec = validate(ScenarioSpec, resolved, notes=False)
         except InputError as error:  # inside a checked range: said in the case's row
@@ -230,4 +246,5 @@ def _index_keys(problem: Problem) -> tuple:
                                                                                           "ST_conf")
 
 
-__all__ = ["Problem", "analyze", "build_cases", "case_count", "load_problem", "run_sensitivity", "sample"]
+__all__ = ["Problem", "analyze", "build_cases", "case_count", "check_outputs", "check_range_ends", "load_problem",
+           "parameter_ranges", "run_sensitivity", "sample"]
