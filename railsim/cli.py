@@ -89,22 +89,17 @@ def _parser() -> argparse.ArgumentParser:
     _add_overrides(compare, "scenario.duration='10 s'")
     compare.add_argument("--no-progress", action="store_true", help="no progress bar")
 
-    sensitivity = commands.add_parser("sensitivity", help="global sensitivity (Morris or Sobol') of outputs to "
-                                      "parameter ranges")
-    sensitivity.add_argument("spec", type=Path, help="scenario YAML with a sensitivity: block (docs/study.md)")
-    sensitivity.add_argument("-o", "--output", type=Path, required=True, help="results folder")
-    sensitivity.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
-    sensitivity.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
-    _add_overrides(sensitivity, "scenario.duration='10 s'")
-    sensitivity.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-    optimise = commands.add_parser("optimise", help="multi-objective search (NSGA-II) of parameters: a Pareto front")
-    optimise.add_argument("spec", type=Path, help="scenario YAML with an optimise: block (docs/study.md)")
-    optimise.add_argument("-o", "--output", type=Path, required=True, help="results folder")
-    optimise.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
-    optimise.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
-    _add_overrides(optimise, "scenario.duration='10 s'")
-    optimise.add_argument("--no-progress", action="store_true", help="no progress bar")
+    for name, block, words in (("sensitivity", "a sensitivity:", "global sensitivity (Morris or Sobol') of outputs "
+                                "to parameter ranges"),
+                               ("optimise", "an optimise:", "multi-objective search (NSGA-II) of parameters: a "
+                                "Pareto front")):
+        search = commands.add_parser(name, help=words)
+        search.add_argument("spec", type=Path, help=f"scenario YAML with {block} block (docs/study.md)")
+        search.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+        search.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
+        search.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
+        _add_overrides(search, "scenario.duration='10 s'")
+        search.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     track = commands.add_parser("track", help="build a track: irregularities, plots, EN 13848 D1 quality figures")
     track.add_argument("track", type=Path, help="track YAML (see tracks/*.yaml)")
@@ -206,6 +201,19 @@ def _validate(arguments) -> int:
         _say(f"{arguments.file}: valid (fit specification, {len(free)} free parameter{'s' * (len(free) != 1)})")
         return 0
     tree = load_tree(arguments.file, arguments.overrides)
+    if "sensitivity" in tree or "optimise" in tree:  # the spec and both ends of every range are validated
+        if "sensitivity" in tree:
+            from railsim.jobs.sensitivity import case_count, load_problem
+
+            count = case_count(load_problem(arguments.file, arguments.overrides)[0])
+            _say(f"{arguments.file}: valid (a sensitivity study of {count} cases)")
+        else:
+            from railsim.jobs.optimise import load_search
+
+            search = load_search(arguments.file, arguments.overrides)[0]
+            _say(f"{arguments.file}: valid (an optimisation of {search.generations} generations of "
+                 f"{search.population}{', and the baseline' if search.baseline else ''})")
+        return 0
     if "sweep" in tree or "seeds" in tree:  # a study: every case of its variants x sweep x seeds is validated
         from railsim.jobs.compare import expand_cases
 

@@ -101,3 +101,13 @@ def test_a_constraint_on_an_unknown_channel_is_refused_before_any_case(write, tm
     err = capsys.readouterr().err.strip()
     assert "optimise.constraints.channels: 'air_spring*_compresion_z_m' matches no channel" in err
     assert not list((tmp_path / "out").glob("g00_*"))
+
+
+def test_validate_and_run_know_the_search_files(capsys, tmp_path):
+    example = ROOT / "examples" / "optimise_secondary.yaml"
+    assert main(["validate", str(example)]) == 0
+    assert "valid (an optimisation of 4 generations of 8, and the baseline)" in capsys.readouterr().out
+    assert main(["validate", str(ROOT / "examples" / "sensitivity_secondary.yaml")]) == 0
+    assert "valid (a sensitivity study of 16 cases)" in capsys.readouterr().out
+    assert main(["run", str(example), "-o", str(tmp_path / "run")]) == 2
+    assert "run it with railsim optimise" in capsys.readouterr().err

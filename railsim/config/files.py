@@ -106,7 +106,8 @@ def load_variants(path, overrides=()) -> list[Variant]:
     return result
 
 
-STUDY_KEYS = ("variants", "sweep", "seeds")  # the keys that make a file hold several cases
+# the keys that make a file hold several cases (sensitivity: and optimise: are railsim sensitivity's and optimise's)
+STUDY_KEYS = ("variants", "sweep", "seeds", "sensitivity", "optimise")
 _ONE_CASE_ADVICE = {"run": "run them all with railsim compare, or ", "stability": "railsim modes takes every variant; "}
 
 
@@ -126,7 +127,8 @@ def load_single(path, overrides=(), command: str = "run") -> Variant:
             what = f"{len(value)} variants ({', '.join(map(str, value))})"
         else:
             what = f"a study's {key}:"
-        advice = _ONE_CASE_ADVICE.get(command, "") + "give it a file of one case (the chosen values written into it)"
+        advice = (f"run it with railsim {key}, or " if key in ("sensitivity", "optimise") else
+                  _ONE_CASE_ADVICE.get(command, "")) + "give it a file of one case (the chosen values written into it)"
         raise InputError(f"{where}: {key}: railsim {command} takes one case and this file has {what}; {advice}")
     (variant,) = [Variant(name, resolved, validate(kind_of(tree, path), resolved))
                   for name, resolved in expand_variants(tree)]

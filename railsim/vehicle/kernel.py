@@ -159,26 +159,40 @@ def _wheelsets(s, model, q, v, out, latest, references, slots, wheelsets, track_
     step, ideal, ramp = s[RAIL_STEP], s[IDEAL_UNTIL], s[RAMP]
     for k in range(wheelsets.shape[0]):
         j = slots[wheelsets[k]]
-        heads[:] = 0.0
-        head_rates[:] = 0.0
-        if table.shape[0] >= 4:  # the irregularities at the wheelset, their rates by central differences
-            x = references[wheelsets[k], 0] + q[j]
-            rail_displacement(table, step, ideal, ramp, x, heads)
-            rail_displacement(table, step, ideal, ramp, x + RATE_STEP, ahead)
-            rail_displacement(table, step, ideal, ramp, x - RATE_STEP, behind)
-            for m in range(4):
-                head_rates[m] = (ahead[m] - behind[m]) * v[j] / (2 * RATE_STEP)
+        _irregularities(table, step, ideal, ramp, references[wheelsets[k], 0] + q[j], v[j], heads, head_rates, ahead,
+                        behind)
         track = slots[track_slots[k]] if track_slots[k] >= 0 else -1
         wr.wheelset_contact(model, s[SHEAR], s[FRICTION], law, s[HUNT_CROSSLEY], s[MINIMUM_SPEED], s[HEIGHT],
                             s[NOMINAL_SPIN], references[wheelsets[k]], q, v, j, track, heads, head_rates, position,
                             rotation, velocity, omega, force, torque, rail_forces, details, contacts)
-        el.add_wrench(out, j, rotation, force, torque)
-        if track >= 0:
-            for m in range(4):
-                out[track + m] += rail_forces[m]
-        for side in range(2):
-            for c in range(width):
-                latest[1 + (2 * k + side) * width + c] = details[side, c]
+        _add_wheelset(out, latest, j, k, width, rotation, force, torque, track, rail_forces, details)
+
+
+@njit(cache=True, inline="always")
+def _irregularities(table, step, ideal, ramp, x, speed, heads, head_rates, ahead, behind):
+    """The irregularities at position x along the track into ``heads``, their rates at ``speed`` along it by
+    central differences into ``head_rates`` (zero without a table); ``ahead``, ``behind``: (4,) scratch."""
+    heads[:] = 0.0
+    head_rates[:] = 0.0
+    if table.shape[0] >= 4:
+        rail_displacement(table, step, ideal, ramp, x, heads)
+        rail_displacement(table, step, ideal, ramp, x + RATE_STEP, ahead)
+        rail_displacement(table, step, ideal, ramp, x - RATE_STEP, behind)
+        for m in range(4):
+            head_rates[m] = (ahead[m] - behind[m]) * speed / (2 * RATE_STEP)
+
+
+@njit(cache=True, inline="always")
+def _add_wheelset(out, latest, j, k, width, rotation, force, torque, track, rail_forces, details):
+    """Wheelset k's global force and torque onto its node at j, its rail forces onto its track masses (track >= 0),
+    its wheels' details into ``latest``."""
+    el.add_wrench(out, j, rotation, force, torque)
+    if track >= 0:
+        for m in range(4):
+            out[track + m] += rail_forces[m]
+    for side in range(2):
+        for c in range(width):
+            latest[1 + (2 * k + side) * width + c] = details[side, c]
 
 
 @njit(cache=True, **wr.NO_REFERENCE_COUNTING)
@@ -220,14 +234,8 @@ def _wheelsets_curved(s, model, q, v, out, latest, references, slots, wheelsets,
             heads[m] = omega[m]
         for m in range(3):
             omega[m] = axes[0, m] * heads[0] + axes[1, m] * heads[1] + axes[2, m] * heads[2]
-        heads[:] = 0.0
-        head_rates[:] = 0.0
-        if table.shape[0] >= 4:  # the irregularities at its arc length, their rates along the track
-            rail_displacement(table, step, ideal, ramp, where, heads)
-            rail_displacement(table, step, ideal, ramp, where + RATE_STEP, ahead)
-            rail_displacement(table, step, ideal, ramp, where - RATE_STEP, behind)
-            for m in range(4):
-                head_rates[m] = (ahead[m] - behind[m]) * velocity[0] / (2 * RATE_STEP)
+        # the irregularities at its arc length, their rates along the track
+        _irregularities(table, step, ideal, ramp, where, velocity[0], heads, head_rates, ahead, behind)
         track = slots[track_slots[k]] if track_slots[k] >= 0 else -1
         wr.contact_on_rails(model, s[SHEAR], s[FRICTION], law, s[HUNT_CROSSLEY], s[MINIMUM_SPEED], q, v, track,
                             heads, head_rates, position, rotation, velocity, omega, force, torque, rail_forces,
@@ -237,13 +245,7 @@ def _wheelsets_curved(s, model, q, v, out, latest, references, slots, wheelsets,
         for m in range(3):
             force[m] = axes[m, 0] * ahead[0] + axes[m, 1] * ahead[1] + axes[m, 2] * ahead[2]
             torque[m] = axes[m, 0] * behind[0] + axes[m, 1] * behind[1] + axes[m, 2] * behind[2]
-        el.add_wrench(out, j, global_rotation, force, torque)
-        if track >= 0:
-            for m in range(4):
-                out[track + m] += rail_forces[m]
-        for side in range(2):
-            for c in range(width):
-                latest[1 + (2 * k + side) * width + c] = details[side, c]
+        _add_wheelset(out, latest, j, k, width, global_rotation, force, torque, track, rail_forces, details)
 
 
 @njit(cache=True)

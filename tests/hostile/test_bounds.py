@@ -17,7 +17,7 @@ from tests.hostile.conftest import one_line
 
 EXAMPLES = sorted((ROOT / "examples").glob("*.yaml")) + sorted((ROOT / "tracks").glob("*.yaml")) + sorted(
     (ROOT / "vehicles").glob("**/*.yaml"))
-STUDY_KEYS = ("variants", "sweep", "seeds")
+STUDY_KEYS = ("variants", "sweep", "seeds", "sensitivity", "optimise")
 
 
 def mappings(node, path=()):
