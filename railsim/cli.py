@@ -703,6 +703,15 @@ def main(argv=None) -> int:
                 print(f"railsim {command}: {error}", file=sys.stderr)
                 return 2
         try:
+            file = _input_file(arguments, command)
+            if file is not None:  # the wrong kind of file: one line before anything runs
+                from railsim.config.files import check_kind
+
+                try:
+                    check_kind(file, command, getattr(arguments, "overrides", ()))
+                except InputError as error:
+                    print(f"railsim {command}: {error}", file=sys.stderr)
+                    return 2
             return _dispatch(handlers[command], arguments, command, interrupt, InputError)
         finally:
             page.COMMAND_LINE = None
@@ -714,6 +723,21 @@ def main(argv=None) -> int:
                 except OSError as error:
                     print(f"railsim {command}: {folder}: cannot write the log ({error.strerror or error})",
                           file=sys.stderr)
+
+
+_FILE_ARGUMENTS = {"run": "scenario", "rig": "spec", "fit": "spec", "track": "track", "modes": "file",
+                   "stability": "file", "sensitivity": "spec", "optimise": "spec"}
+
+
+def _input_file(arguments, command: str):
+    """The YAML file a command reads (config.files.COMMAND_KINDS says which kinds it takes), or None: a missing
+    file is the command's own error; compare's folders are finished results."""
+    if command == "compare":
+        inputs = arguments.inputs
+        path = inputs[0] if len(inputs) == 1 and not inputs[0].is_dir() else None
+    else:
+        path = getattr(arguments, _FILE_ARGUMENTS.get(command, ""), None)
+    return path if path is not None and Path(path).is_file() else None
 
 
 def _dispatch(handler, arguments, command, interrupt, InputError) -> int:

@@ -410,7 +410,8 @@ def test_a_study_file_given_to_run_names_its_sweep(write, tmp_path, capsys):
         """)
     assert main(["run", str(path), "-o", str(tmp_path / "out"), "--no-progress"]) == 2
     line = one_line(capsys.readouterr().err)
-    assert f"{path}:2: sweep: railsim run takes one case and this file has a study's sweep:" in line
+    assert f"{path}:2: sweep: railsim run expects a scenario file" in line
+    assert "this is a study (a scenario with sweep: or seeds:) (railsim compare takes it)" in line
 
 
 def test_one_variant_is_one_case():

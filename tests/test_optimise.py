@@ -110,4 +110,5 @@ def test_validate_and_run_know_the_search_files(capsys, tmp_path):
     assert main(["validate", str(ROOT / "examples" / "sensitivity_secondary.yaml")]) == 0
     assert "valid (a sensitivity study of 16 cases)" in capsys.readouterr().out
     assert main(["run", str(example), "-o", str(tmp_path / "run")]) == 2
-    assert "run it with railsim optimise" in capsys.readouterr().err
+    assert "this is an optimisation specification (scenario: with optimise:) (railsim optimise takes it)" in \
+        capsys.readouterr().err

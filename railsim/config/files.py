@@ -61,6 +61,62 @@ def _anchor_paths(node) -> None:
             _anchor_paths(value)
 
 
+# what each kind of file is, in the words of the error that names it
+KIND_WORDS = {
+    "scenario": "a scenario file (top-level scenario:)",
+    "study": "a study (a scenario with sweep: or seeds:)",
+    "vehicle": "a vehicle file (top-level vehicle:)",
+    "track": "a track file (top-level track:)",
+    "rig": "a rig specification (top-level rig:)",
+    "vertical": "an air-spring file (top-level vertical:)",
+    "fit": "a fit specification (top-level fit:)",
+    "sensitivity": "a sensitivity specification (scenario: with sensitivity:)",
+    "optimise": "an optimisation specification (scenario: with optimise:)",
+}
+# the kinds of file each command takes; and the command that takes a kind (for the advice)
+COMMAND_KINDS = {"run": ("scenario",), "compare": ("scenario", "study"), "sensitivity": ("sensitivity",),
+                 "optimise": ("optimise",), "rig": ("rig",), "fit": ("fit",), "track": ("track",),
+                 "modes": ("vehicle", "scenario"), "stability": ("vehicle", "scenario")}
+TAKEN_BY = {"scenario": "run", "study": "compare", "vehicle": "modes", "track": "track", "rig": "rig", "fit": "fit",
+            "sensitivity": "sensitivity", "optimise": "optimise"}
+
+
+def file_kind(tree: Mapping) -> str | None:
+    """The kind of a loaded file (a key of KIND_WORDS), or None when it is none of them."""
+    return _kind_and_key(tree)[0]
+
+
+def _kind_and_key(tree: Mapping) -> tuple[str | None, str | None]:
+    """(kind, the top-level key that makes it that kind)."""
+    if "fit" in tree:
+        return "fit", "fit"
+    for block in ("sensitivity", "optimise"):
+        if block in tree:
+            return block, block
+    kind = next((key for key in KINDS if key in tree), None)
+    study = next((key for key in ("sweep", "seeds") if tree.get(key) is not None), None)
+    if kind == "scenario" and study is not None:
+        return "study", study
+    return kind, kind
+
+
+def check_kind(path, command: str, overrides=()) -> None:
+    """Refuse (InputError, one line) a file that is not of a kind ``command`` takes, before anything runs."""
+    tree = load_tree(path, overrides)
+    kind, key = _kind_and_key(tree)
+    expected = COMMAND_KINDS[command]
+    if kind in expected:
+        return
+    wanted = " or ".join(KIND_WORDS[name] for name in expected)
+    if kind is None:
+        raise InputError(f"{path}:1: railsim {command} expects {wanted}; this file has none of the top-level keys "
+                         f"{', '.join(KINDS)}")
+    other = TAKEN_BY.get(kind)
+    advice = f" (railsim {other} takes it)" if other else ""
+    where = tree.key_where.get(key, tree.where) if isinstance(tree, Mapping) else path
+    raise InputError(f"{where}: {key}: railsim {command} expects {wanted}; this is {KIND_WORDS[kind]}{advice}")
+
+
 def kind_of(tree: Mapping, path) -> type:
     for key, model in KINDS.items():
         if key in tree:
