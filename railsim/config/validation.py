@@ -115,7 +115,7 @@ def validate(model: type[pydantic.BaseModel], tree: dict, prefix: tuple = (), no
     try:
         result = model.model_validate(tree)
     except pydantic.ValidationError as exc:
-        _raise_one(exc, tree, prefix)
+        _raise_one(exc, tree, prefix, model)
     if notes:
         for note in bare_number_notes(tree, result):
             if note not in _NOTED:
@@ -124,7 +124,37 @@ def validate(model: type[pydantic.BaseModel], tree: dict, prefix: tuple = (), no
     return result
 
 
-def _raise_one(exc: pydantic.ValidationError, tree: dict, prefix: tuple) -> NoReturn:
+def _models_in(annotation) -> list:
+    """The schema models an annotation can hold (through Annotated, Optional, unions, lists and dicts)."""
+    if isinstance(annotation, type) and issubclass(annotation, pydantic.BaseModel):
+        return [annotation]
+    return [model for arg in typing.get_args(annotation) for model in _models_in(arg)]
+
+
+def keys_at(model, location: tuple) -> list[str]:
+    """The keys a schema model allows at ``location`` (a path of keys and list indices), [] where it cannot
+    be followed."""
+    models = [model]
+    for part in location:
+        if isinstance(part, int):  # a list item: the same models
+            continue
+        models = [found for m in models if part in m.model_fields
+                  for found in _models_in(m.model_fields[part].annotation)]
+    return sorted({key for m in models for key in m.model_fields})
+
+
+def _did_you_mean(key: str, allowed: list[str]) -> str:
+    """"unknown key" with the nearest allowed keys (difflib), or the allowed keys where few and none is near."""
+    close = difflib.get_close_matches(key, allowed, n=3, cutoff=0.6)
+    if close:
+        others = f" (or {', '.join(repr(word) for word in close[1:])})" if len(close) > 1 else ""
+        return f"unknown key; did you mean '{close[0]}'{others}?"
+    if 0 < len(allowed) <= 12:
+        return f"unknown key; the keys here are {', '.join(allowed)}"
+    return "unknown key (check spelling; see the documentation for the allowed keys)"
+
+
+def _raise_one(exc: pydantic.ValidationError, tree: dict, prefix: tuple, model=None) -> NoReturn:
     """The first of pydantic's errors as one InputError naming file, line and key."""
     errors = exc.errors()
     # a misspelt key also shows up as a missing one; report the spelling, it explains both
@@ -140,6 +170,8 @@ def _raise_one(exc: pydantic.ValidationError, tree: dict, prefix: tuple) -> NoRe
         close = difflib.get_close_matches(str(location[-1]), missing, n=1)
         if close:
             message = f"unknown key; did you mean '{close[0]}'?"
+        elif model is not None:
+            message = _did_you_mean(str(location[-1]), keys_at(model, location[:-1]))
     raise InputError(f"{where}: {key}: {message}") from None
 
 
