@@ -56,7 +56,7 @@ def _parser() -> argparse.ArgumentParser:
 
     rig = commands.add_parser("rig", help="virtual EN 13597 air-spring test rig: dynamic stiffness and loss angle")
     rig.add_argument("spec", type=Path, help="rig specification YAML (see examples/airspring_*.yaml)")
-    rig.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    rig.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
     rig.add_argument("-j", "--jobs", type=int, default=1, help="parallel processes (default 1)")
     _add_overrides(rig, "'rig.frequencies.step=0.1 Hz' (applied before the variants)")
     rig.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -67,12 +67,12 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument("--data", type=Path, required=True,
                      help="measured CSV: amplitude_m,frequency_hz,dynamic_stiffness_n_per_m,loss_angle_deg[,direction] "
                           "or time_s,displacement_m,force_n")
-    fit.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    fit.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
     _add_overrides(fit, "'fit.preload=109.8 kN'")
 
     run = commands.add_parser("run", help="simulate a scenario: vehicle on track, comfort and safety")
     run.add_argument("scenario", type=Path, help="scenario YAML (see examples/irico_dmu_*.yaml)")
-    run.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    run.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
     _add_overrides(run, "scenario.speed='100 km/h'")
     run.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -83,7 +83,7 @@ def _parser() -> argparse.ArgumentParser:
                          "folders of `railsim run` or `railsim compare` (nothing is run)")
     compare.add_argument("--channels", nargs="+", default=(), metavar="PATTERN",
                          help="with folders: overlay these channels (glob patterns) and their PSDs")
-    compare.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    compare.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
     compare.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
     compare.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
     _add_overrides(compare, "scenario.duration='10 s'")
@@ -95,7 +95,7 @@ def _parser() -> argparse.ArgumentParser:
                                 "Pareto front")):
         search = commands.add_parser(name, help=words)
         search.add_argument("spec", type=Path, help=f"scenario YAML with {block} block (docs/study.md)")
-        search.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+        search.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
         search.add_argument("-j", "--jobs", type=int, default=1, help="local processes (default 1)")
         search.add_argument("--scheduler", help="address of a running Dask scheduler, e.g. tcp://host:8786")
         _add_overrides(search, "scenario.duration='10 s'")
@@ -103,7 +103,7 @@ def _parser() -> argparse.ArgumentParser:
 
     track = commands.add_parser("track", help="build a track: irregularities, plots, EN 13848 D1 quality figures")
     track.add_argument("track", type=Path, help="track YAML (see tracks/*.yaml)")
-    track.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    track.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
     _add_overrides(track, "track.irregularities.seed=7")
 
     contact = commands.add_parser("contact", help="wheel-rail contact geometry table and equivalent conicity")
@@ -113,7 +113,7 @@ def _parser() -> argparse.ArgumentParser:
     contact.add_argument("--gauge", type=float, default=1.435, help="track gauge 14 mm below the rail top, m")
     contact.add_argument("--flange-back", type=float, default=1.360, help="flange-back spacing, m")
     contact.add_argument("--wheel-radius", type=float, default=0.46, help="nominal rolling radius, m")
-    contact.add_argument("-o", "--output", type=Path, required=True, help="results folder")
+    contact.add_argument("-o", "--output", type=Path, help="results folder (default results/<input name>)")
 
     comfort = commands.add_parser("comfort",
                                   help="ride comfort (EN 12299, ISO 2631-1, Sperling) of floor accelerations")
@@ -689,6 +689,8 @@ def main(argv=None) -> int:
                 "contact": _contact, "comfort": _comfort, "modes": _modes, "stability": _stability,
                 "animate": _animate, "examples": _examples}
     command = arguments.command
+    if command in DEFAULT_FOLDER_COMMANDS and arguments.output is None:  # results/<input name>
+        arguments.output = default_output(arguments, command)
     folder = getattr(arguments, "output", None) if command in FOLDER_COMMANDS else None
     words = sys.argv[1:] if argv is None else [str(a) for a in argv]
     page.COMMAND_LINE = "railsim " + " ".join(shlex.quote(word) for word in words)
@@ -723,6 +725,21 @@ def main(argv=None) -> int:
                 except OSError as error:
                     print(f"railsim {command}: {folder}: cannot write the log ({error.strerror or error})",
                           file=sys.stderr)
+
+
+# the commands whose -o defaults to results/<input name> (for the others -o is optional and means "also write")
+DEFAULT_FOLDER_COMMANDS = ("run", "compare", "sensitivity", "optimise", "rig", "fit", "track", "contact")
+
+
+def default_output(arguments, command: str) -> Path:
+    """results/<the input file's name>; a comparison of finished folders results/comparison, the contact
+    results/contact_<wheel>_<rail>."""
+    if command == "contact":
+        return Path("results") / f"contact_{Path(arguments.wheel).stem}_{Path(arguments.rail).stem}"
+    if command == "compare":
+        inputs = arguments.inputs
+        return Path("results") / (inputs[0].stem if len(inputs) == 1 and not inputs[0].is_dir() else "comparison")
+    return Path("results") / Path(getattr(arguments, _FILE_ARGUMENTS[command])).stem
 
 
 _FILE_ARGUMENTS = {"run": "scenario", "rig": "spec", "fit": "spec", "track": "track", "modes": "file",
