@@ -39,7 +39,7 @@ from railsim.vehicle import elements as el
 from railsim.vehicle import kernel as vk
 from railsim.vehicle import stepping
 from railsim.vehicle.assembly import build_vehicle
-from railsim.vehicle.compiled import kernel_stop
+from railsim.vehicle.compiled import first_compilation, kernel_stop
 from railsim.vehicle.kernel import speed_holder_force
 from railsim.vehicle.parameters import GRAVITY, VehicleParameters
 from railsim.wheelrail.elastic import ContactModel
@@ -153,6 +153,9 @@ def simulate(scenario: ScenarioInput, progress: bool = True) -> RunResult:
         raise InputError("the track must start with a tangent (the car starts settled on straight track)")
     frames = TrackFrames(build_geometry(scenario.track)) if curved else None
     track = scenario.track.structure.lumped()
+    if explicit and first_compilation():
+        log.info("compiling the vehicle kernel for this machine (the first run after an install; 30-60 s, then "
+                 "cached)")
     model = build_vehicle(params, model_contact, contact, scenario.speed, rails_at, explicit,
                           scenario.comfort_points_lateral_offset, x0, frames=frames, track=track,
                           speed_hold=SPEED_HOLD_DAMPING)

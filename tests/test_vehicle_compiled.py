@@ -226,3 +226,11 @@ def test_step_instants_survive_the_solvers_time_drift():
     assert t != 3_000_000 * s[vk.STEP]  # it drifted
     assert vk._step_index(t, s) == 3_000_000
     assert vk._step_index(t + 0.5 * s[vk.STEP], s) == -1  # a half-step stage
+
+
+def test_a_first_compilation_is_known_before_it_starts(tmp_path):
+    from railsim.vehicle.compiled import first_compilation
+
+    assert first_compilation([tmp_path]) is True and first_compilation([tmp_path / "absent"]) is True
+    (tmp_path / "kernel._vehicle_ode2-531.py311.nbi").write_bytes(b"")
+    assert first_compilation([tmp_path]) is False

@@ -14,6 +14,7 @@ generalised forces of their rotation coordinates are local torques.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import exudyn as exu
 import numpy as np
@@ -32,6 +33,20 @@ from railsim.wheelrail import kernel as wr
 
 RING_STEPS = 16384  # rows of the ring buffer of the step records (drained every simulation.DRAIN_PERIOD)
 RING_OUTPUTS = 2048  # rows of the ring buffer of the output records
+
+
+def first_compilation(cache_dirs=None) -> bool:
+    """Whether numba's cache holds no compiled vehicle kernel yet: the first run after an install (or a change of
+    the kernel's code) then compiles it, for about 30-60 s. ``cache_dirs``: where to look (default: numba's
+    NUMBA_CACHE_DIR if set, and the kernel's own __pycache__)."""
+    import os
+
+    if cache_dirs is None:
+        cache_dirs = [Path(vk.__file__).parent / "__pycache__"]
+        if os.environ.get("NUMBA_CACHE_DIR"):
+            cache_dirs.append(Path(os.environ["NUMBA_CACHE_DIR"]))
+    return not any(any(Path(folder).rglob("kernel._vehicle_ode2-*.nbi")) for folder in cache_dirs
+                   if Path(folder).is_dir())
 
 
 def wheel_name(index: int) -> str:
