@@ -652,9 +652,17 @@ def _logging(command: str, quiet: bool, verbose: bool):
     own.setLevel(logging.DEBUG)
     _QUIET["on"] = quiet
     logging.captureWarnings(True)
+    from railsim.interrupt import WORKER_LOG_LEVEL
+
+    earlier = os.environ.get(WORKER_LOG_LEVEL)
+    os.environ[WORKER_LOG_LEVEL] = "ERROR" if quiet else "DEBUG" if verbose else "INFO"  # the workers' level
     try:
         yield collected
     finally:
+        if earlier is None:
+            os.environ.pop(WORKER_LOG_LEVEL, None)
+        else:
+            os.environ[WORKER_LOG_LEVEL] = earlier
         logging.captureWarnings(False)
         root.removeHandler(terminal)
         root.removeHandler(collected)

@@ -19,7 +19,10 @@ there a signal only sets the flag, never raises.
 from __future__ import annotations
 
 import contextlib
+import logging
+import os
 import signal
+import sys
 import threading
 from typing import Any
 
@@ -104,19 +107,49 @@ def polled():
         _state["polled"] -= 1
 
 
-def install_in_worker() -> None:
+def install_in_worker(log_level: str | None = None) -> None:
     """In a worker process: a signal sets the flag only; the parent decides what stops (ProcessPool initializer)."""
     _state["worker"] = True
     reset()
     for number in SIGNALS:
         signal.signal(number, _handler)
     # third-party warnings (numpy, matplotlib) of a worker are not printed beside the parent's lines
-    import logging
-
     logging.captureWarnings(True)
     warnings_logger = logging.getLogger("py.warnings")
     warnings_logger.addHandler(logging.NullHandler())
     warnings_logger.propagate = False
+    # railsim's own lines at the parent's level (-q, -v: ``log_level``, the parent's WORKER_LOG_LEVEL that the CLI
+    # sets), each once per worker
+    level = log_level or os.environ.get(WORKER_LOG_LEVEL)
+    if level in ("DEBUG", "INFO", "WARNING", "ERROR"):
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setLevel(level)
+        handler.setFormatter(_WorkerFormat())
+        seen: set = set()
+
+        def once(record) -> bool:
+            key = (record.levelno, record.getMessage())
+            if key in seen:
+                return False
+            seen.add(key)
+            return True
+
+        handler.addFilter(once)
+        own = logging.getLogger("railsim")
+        own.addHandler(handler)
+        own.setLevel(logging.DEBUG)
+        own.propagate = False
+
+
+WORKER_LOG_LEVEL = "RAILSIM_WORKER_LOG_LEVEL"  # the CLI's -q / -v for its worker processes (environment)
+
+
+class _WorkerFormat(logging.Formatter):
+    """A worker's railsim lines as the parent writes its own: notices plain, "warning: ..." otherwise."""
+
+    def format(self, record) -> str:
+        message = record.getMessage().strip()
+        return f"warning: {message}" if record.levelno >= logging.WARNING else message
 
 
 __all__ = ["EXIT_CODE", "Interrupted", "SIGNALS", "check", "handling", "install_in_worker", "polled", "request",

@@ -43,7 +43,8 @@ def run_tasks(tasks: Sequence[Callable[[], object]], jobs: int, done: Done, grac
         return []
     grace = GRACE_S if grace_s is None else grace_s
     context = multiprocessing.get_context("forkserver")
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=interrupt.install_in_worker)
+    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=context, initializer=interrupt.install_in_worker,
+                               initargs=(os.environ.get(interrupt.WORKER_LOG_LEVEL),))  # the CLI's -q / -v
     queue = list(range(len(tasks)))
     running: dict = {}
     deadline = None
