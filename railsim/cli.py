@@ -713,15 +713,6 @@ def main(argv=None) -> int:
                 print(f"railsim {command}: {error}", file=sys.stderr)
                 return 2
         try:
-            file = _input_file(arguments, command)
-            if file is not None:  # the wrong kind of file: one line before anything runs
-                from railsim.config.files import check_kind
-
-                try:
-                    check_kind(file, command, getattr(arguments, "overrides", ()))
-                except InputError as error:
-                    print(f"railsim {command}: {error}", file=sys.stderr)
-                    return 2
             return _dispatch(handlers[command], arguments, command, interrupt, InputError)
         finally:
             page.COMMAND_LINE = None
@@ -769,6 +760,11 @@ def _dispatch(handler, arguments, command, interrupt, InputError) -> int:
     try:
         with interrupt.handling():
             try:
+                file = _input_file(arguments, command)
+                if file is not None:  # the wrong kind of file: one line before anything runs
+                    from railsim.config.files import check_kind
+
+                    check_kind(file, command, getattr(arguments, "overrides", ()))
                 code = handler(arguments)
             except InputError as error:
                 print(f"railsim {command}: {error}", file=sys.stderr)

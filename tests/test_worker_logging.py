@@ -1,8 +1,12 @@
-"""-q and -v reach the worker processes of -j 2, and a worker says each of its lines once."""
+"""-q and -v reach the worker processes of -j 2, and a worker says each of its lines once. The command runs in
+a process of its own, so that its workers' stderr is its own (a forkserver started by an earlier test in the
+same process keeps the stderr it was started with)."""
+
+import subprocess
+import sys
 
 import pytest
 
-from railsim.cli import main
 from tests.conftest import ROOT
 
 STUDY = f"""
@@ -25,12 +29,18 @@ sweep:
 WARNING = "its stated pressure carries"
 
 
+def compare(arguments) -> str:
+    """railsim's stderr for ``arguments``, run in a new process."""
+    code = f"import sys\nfrom railsim.cli import main\nsys.exit(main({[str(a) for a in arguments]!r}))"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr
+    return done.stderr
+
+
 @pytest.mark.slow
-def test_quiet_reaches_the_workers_and_each_says_a_line_once(write, tmp_path, capfd):
+def test_quiet_reaches_the_workers_and_each_says_a_line_once(write, tmp_path):
     path = write("s.yaml", STUDY)
-    assert main(["compare", str(path), "-o", str(tmp_path / "a"), "-j", "2", "--no-progress"]) == 0
-    err = capfd.readouterr().err
-    assert 1 <= sum(WARNING in line for line in err.splitlines()) <= 3  # the parent's and once per worker
-    assert all(line.startswith("warning: ") for line in err.splitlines() if WARNING in line)
-    assert main(["-q", "compare", str(path), "-o", str(tmp_path / "b"), "-j", "2", "--no-progress"]) == 0
-    assert WARNING not in capfd.readouterr().err
+    err = compare(["compare", path, "-o", tmp_path / "a", "-j", "2", "--no-progress"])
+    lines = [line for line in err.splitlines() if WARNING in line]
+    assert 1 <= len(lines) <= 3 and all(line.startswith("warning: ") for line in lines)  # parent, once per worker
+    assert WARNING not in compare(["-q", "compare", path, "-o", tmp_path / "b", "-j", "2", "--no-progress"])
