@@ -498,6 +498,23 @@ def envelope_growth(time, signal, period: float = 1.0) -> float:
     return float(np.polyfit(np.array(centres), np.log(peaks), 1)[0])
 
 
+def modes_across(summaries: list) -> list[dict]:
+    """One row per mode name over the variants: {"name", "variants": {variant: {frequency_hz, damping_ratio}}}.
+
+    A name's row holds, per variant, its lowest-frequency mode of that name (the in-phase and anti-phase
+    pairs have names of their own); a variant without the name has no entry. Rows in the order of the
+    names' lowest frequency over the variants.
+    """
+    rows: dict = {}
+    for summary in summaries:
+        for mode in sorted(summary["modes"], key=lambda m: m["frequency_hz"]):
+            row = rows.setdefault(mode["name"], {"name": mode["name"], "variants": {}})
+            row["variants"].setdefault(summary["variant"], {"frequency_hz": mode["frequency_hz"],
+                                                            "damping_ratio": mode["damping_ratio"]})
+    return sorted(rows.values(), key=lambda row: min(v["frequency_hz"] for v in row["variants"].values()))
+
+
+
 __all__ = ["LinearSystem", "Mode", "Linearisation", "linearise", "eigenmodes", "real_eigenvalues", "body_labels",
            "vehicle_name", "generic_name", "linear_vehicle", "bogie_groups", "vehicle_labels", "vehicle_modes",
-           "least_damped", "critical_speed", "lateral_response", "envelope_growth"]
+           "least_damped", "critical_speed", "lateral_response", "envelope_growth", "modes_across"]

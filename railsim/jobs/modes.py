@@ -95,7 +95,7 @@ def run_modes(path, speed: float | None, how: modes.Linearisation, output_dir=No
         if len(vehicles) > 1:  # each variant's own report in its folder; the top one compares them
             for summary, folder in zip(summaries, folders):
                 write_modes_report([summary], path, folder, [folder])
-            rows = modes_across(summaries)
+            rows = modes.modes_across(summaries)
             results.write_csv(Path(output_dir) / "modes_variants.csv",
                               ("name", "variant", "frequency_hz", "damping_ratio"),
                               [[row["name"], variant, values["frequency_hz"], values["damping_ratio"]]
@@ -126,22 +126,6 @@ def _vehicle_modes(spec, speed, how, output, max_frequency) -> dict:
     return summary
 
 
-def modes_across(summaries: list) -> list[dict]:
-    """One row per mode name over the variants: {"name", "variants": {variant: {frequency_hz, damping_ratio}}}.
-
-    A name's row holds, per variant, its lowest-frequency mode of that name (the in-phase and anti-phase
-    pairs have names of their own); a variant without the name has no entry. Rows in the order of the
-    names' lowest frequency over the variants.
-    """
-    rows: dict = {}
-    for summary in summaries:
-        for mode in sorted(summary["modes"], key=lambda m: m["frequency_hz"]):
-            row = rows.setdefault(mode["name"], {"name": mode["name"], "variants": {}})
-            row["variants"].setdefault(summary["variant"], {"frequency_hz": mode["frequency_hz"],
-                                                            "damping_ratio": mode["damping_ratio"]})
-    return sorted(rows.values(), key=lambda row: min(v["frequency_hz"] for v in row["variants"].values()))
-
-
 def format_across(summaries: list) -> str:
     """The console table of modes_across: per mode name, each variant's frequency and damping ratio."""
     names = [summary["variant"] for summary in summaries]
@@ -152,7 +136,7 @@ def format_across(summaries: list) -> str:
 
     lines = [f"{'mode':<32}" + "".join(f"{name:>{width}}" for name in names),
              f"{'':<32}" + "".join(f"{'f [Hz] / zeta [%]':>{width}}" for _ in names)]
-    for row in modes_across(summaries):
+    for row in modes.modes_across(summaries):
         lines.append(f"{row['name']:<32}" + "".join(f"{cell(row['variants'].get(name)):>{width}}" for name in names))
     return "\n".join(lines)
 

@@ -209,10 +209,10 @@ def _modes_table(summary: dict) -> str:
 
 def _across_variants(report, summaries: list, output, folders: list) -> None:
     """The modes report's table across variants: per mode name, each variant's frequency and damping ratio
-    (railsim.jobs.modes.modes_across), the damping marks per cell, and a link to each variant's report."""
+    (railsim.modes.modes_across), the damping marks per cell, and a link to each variant's report."""
     import os
 
-    from railsim.jobs.modes import modes_across
+    from railsim.modes import modes_across
     from railsim.report import page
 
     names = [summary["variant"] for summary in summaries]
