@@ -660,7 +660,7 @@ def _tables(cases, records, output: Path, path, rig) -> object:
     """comparison.csv, comparison_seeds.csv, summary.json and comparison.html of a study's records; the table."""
     panels, rig_outcomes = rig
     columns = parameter_columns(cases)
-    rows = [_row(case, records[case.name], columns) for case in cases]
+    rows = [case_row(case, records[case.name], columns) for case in cases]
     parameter_keys = [column.title for column in columns]
     header = list(COLUMNS[:3]) + parameter_keys + list(COLUMNS[3:])
     results.write_csv(output / "comparison.csv", header,
@@ -733,7 +733,9 @@ def _status(record: dict) -> str:
     return record["status"] + (" (skipped)" if record.get("skipped") else "")
 
 
-def _row(case: Case, record: dict, columns: list[ParameterColumn]) -> dict:
+def case_row(case: Case, record: dict, columns: list[ParameterColumn]) -> dict:
+    """A case's row of the tables: name, variant, status, error, its changed values (``columns``), the worst
+    point's comfort indices, the EN 14363 quantities and verdicts, and (not a column) their limits."""
     row = {"case": case.name, "variant": case.variant, "status": _status(record), "error": record["error"],
            **{column.title: column.values[case.name] for column in columns if case.name in column.values}}
     summary = record.get("summary")

@@ -17,7 +17,7 @@ import numpy as np
 from railsim import results
 from railsim.config import InputError, load_tree, to_plain, validate
 from railsim.config.schema import ScenarioSpec
-from railsim.jobs.compare import Case, _row, parameter_columns, seed_statistics
+from railsim.jobs.compare import COLUMNS, Case, case_row, parameter_columns, seed_statistics
 from railsim.outputs import SUMMARY_NAME, summary_owners
 
 RESOLVED_NAME = "scenario.resolved.yaml"
@@ -110,9 +110,7 @@ def compare_finished(folders, output, channels=()) -> list[dict]:
         complete = bool(summary.get("complete", True))
         record = {"status": "ok" if complete else "incomplete", "error": "" if complete else summary.get("message", ""),
                   "summary": summary}
-        rows.append(_row(case, record, columns))
-    from railsim.jobs.compare import COLUMNS
-
+        rows.append(case_row(case, record, columns))
     output.mkdir(parents=True, exist_ok=True)
     header = list(COLUMNS[:3]) + [column.title for column in columns] + list(COLUMNS[3:])
     results.write_csv(output / "comparison.csv", header, [[row.get(key, "") for key in header] for row in rows])

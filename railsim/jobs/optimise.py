@@ -34,7 +34,7 @@ import numpy as np
 from railsim import results
 from railsim.config import InputError, excerpt, load_tree, to_plain, validate
 from railsim.config.schema import ScenarioSpec
-from railsim.jobs.compare import MAX_CASES, STUDY_KEYS, Case, _row, input_digest, run_cases
+from railsim.jobs.compare import MAX_CASES, STUDY_KEYS, Case, case_row, input_digest, run_cases
 from railsim.jobs.sensitivity import Problem, build_cases, check_outputs, check_range_ends, parameter_ranges
 from railsim.outputs import SUMMARY_NAME
 from railsim.units import UnitError, to_si, written_unit
@@ -143,7 +143,7 @@ def _channel_peak(folder: Path, pattern: str, limit) -> float:
 
 def evaluate(search: Search, cases: list[Case], records: dict, output: Path) -> tuple[np.ndarray, np.ndarray, list]:
     """(F, G, rows) of evaluated cases: objectives (minimised), constraints (<= 0 feasible)."""
-    rows = [_row(case, records[case.name], []) for case in cases]
+    rows = [case_row(case, records[case.name], []) for case in cases]
     f = np.full((len(cases), len(search.objectives)), INFEASIBLE)
     g = np.full((len(cases), len(search.constraint_names)), INFEASIBLE)
     for i, (case, row) in enumerate(zip(cases, rows)):

@@ -32,7 +32,7 @@ from railsim import results
 from railsim.config import InputError, excerpt, load_tree, to_plain, validate
 from railsim.config.schema import ScenarioSpec
 from railsim.config.yamlio import Where, set_path
-from railsim.jobs.compare import MAX_CASES, STUDY_KEYS, Case, _row, input_digest, run_cases, seed_quantities
+from railsim.jobs.compare import MAX_CASES, STUDY_KEYS, Case, case_row, input_digest, run_cases, seed_quantities
 from railsim.outputs import SUMMARY_NAME
 from railsim.units import UnitError, to_si, written_unit
 
@@ -207,7 +207,7 @@ def run_sensitivity(path, output_dir, jobs: int = 1, scheduler: str | None = Non
     cases = build_cases(problem, tree, path, x)
     output = Path(output_dir)
     records = run_cases(cases, output, jobs, scheduler, run, progress, desc="sensitivity")
-    rows = [_row(case, records[case.name], []) for case in cases]
+    rows = [case_row(case, records[case.name], []) for case in cases]
     finished = [str(row["status"]).startswith("ok") for row in rows]
     results.write_csv(output / "samples.csv", ["case", "status", *(f"{name} [{unit}]" if unit else name for name, unit
                                                                   in zip(problem.names, problem.units)),
