@@ -622,8 +622,7 @@ def _summary(scenario, params, channels, simulated, wall, irregularities, solver
         wheels = q.shape[1]
         distance = scenario.speed * (solver_rate["time_s"] - solver_rate["time_s"][0])
         names = [f"wheelset{k // 2 + 1}_{'left' if k % 2 == 0 else 'right'}" for k in range(wheels)]
-        bodies = curve_bodies(build_geometry(scenario.track)) if any(
-            segment.type == "curve" for segment in scenario.track.segments or []) else []
+        bodies = curve_bodies(build_geometry(scenario.track)) if scenario.track.segments else []  # [] on tangents
         curve = None
         if bodies and "track_arc_length_m" in channels:  # the quasi-static values over the curve body alone
             arc = np.interp(solver_rate["time_s"], channels["time_s"], channels["track_arc_length_m"])

@@ -126,19 +126,22 @@ def _check_channels(search: Search, cases: list[Case], path) -> None:
                          f"{', '.join(error.closest)}") from None
 
 
-def _channel_peak(folder: Path, pattern: str, limit) -> float:
-    """The largest |value| of the channels of a case's timeseries.h5 that ``pattern`` matches over ``limit``
-    (in their unit), less 1; INFEASIBLE without such a channel."""
+def _channel_peaks(folder: Path, channels) -> list[float]:
+    """Per (pattern, limit) of ``channels``: the largest |value| of the case's channels that the pattern matches
+    over the limit (in their unit), less 1; INFEASIBLE without such a channel. timeseries.h5 is read once."""
     path = folder / "timeseries.h5"
     if not path.is_file():
-        return INFEASIBLE
+        return [INFEASIBLE] * len(channels)
     data, units = results.read_timeseries(path)
-    peaks = []
-    for name, values in data.items():
-        if fnmatch.fnmatchcase(name, pattern):
-            peak = float(np.max(np.abs(values))) if len(values) else math.nan
-            peaks.append(peak / to_si(limit, units.get(name, "")) - 1.0)
-    return max(peaks) if peaks and all(math.isfinite(p) for p in peaks) else INFEASIBLE
+    found = []
+    for pattern, limit in channels:
+        peaks = []
+        for name, values in data.items():
+            if fnmatch.fnmatchcase(name, pattern):
+                peak = float(np.max(np.abs(values))) if len(values) else math.nan
+                peaks.append(peak / to_si(limit, units.get(name, "")) - 1.0)
+        found.append(max(peaks) if peaks and all(math.isfinite(p) for p in peaks) else INFEASIBLE)
+    return found
 
 
 def evaluate(search: Search, cases: list[Case], records: dict, output: Path) -> tuple[np.ndarray, np.ndarray, list]:
@@ -158,10 +161,9 @@ def evaluate(search: Search, cases: list[Case], records: dict, output: Path) -> 
             ratios = [row[key] / limit - 1.0 for key, limit in limits.items()
                       if limit and math.isfinite(row.get(key, math.nan))]
             g[i, column] = max(ratios) if ratios else INFEASIBLE
-            column += 1
-        for pattern, limit in search.channels:
-            g[i, column] = _channel_peak(output / case.name, pattern, limit)
-            column += 1
+            column += 1  # the channels' constraints follow
+        if search.channels:
+            g[i, column:] = _channel_peaks(output / case.name, search.channels)
     return f, g, rows
 
 
@@ -192,7 +194,7 @@ def run_optimisation(path, output_dir, jobs: int = 1, scheduler: str | None = No
                          n_ieq_constr=len(search.constraint_names), xl=bounds[:, 0], xu=bounds[:, 1])
     algorithm = NSGA2(pop_size=search.population)
     algorithm.setup(space, termination=("n_gen", search.generations), seed=search.seed)
-    everything: list[tuple[int, Case, np.ndarray, np.ndarray, dict]] = []
+    everything: list[tuple[int, Case, np.ndarray, np.ndarray, np.ndarray, dict]] = []  # generation, case, x, f, g
     checked = False
     generation = 0
     stopped = False
@@ -206,7 +208,7 @@ def run_optimisation(path, output_dir, jobs: int = 1, scheduler: str | None = No
         records = run_cases(cases, output, jobs, scheduler, run, progress, desc=f"generation {generation + 1}")
         f, g, rows = evaluate(search, cases, records, output)
         stopped = any(row["status"] in ("interrupted", "not run", "lost") for row in rows)
-        everything += [(generation, case, f[i], g[i], row) for i, (case, row) in enumerate(zip(cases, rows))]
+        everything += [(generation, case, x[i], f[i], g[i], row) for i, (case, row) in enumerate(zip(cases, rows))]
         if stopped:
             break
         if g.shape[1]:
@@ -229,16 +231,16 @@ def run_optimisation(path, output_dir, jobs: int = 1, scheduler: str | None = No
 
 def _write(search: Search, everything, baseline, output: Path, path, complete: bool) -> dict:
     problem = search.problem
-    f = np.array([entry[2] for entry in everything]).reshape(-1, len(search.objectives))
-    g = np.array([entry[3] for entry in everything]).reshape(len(everything), -1)
+    f = np.array([entry[3] for entry in everything]).reshape(-1, len(search.objectives))
+    g = np.array([entry[4] for entry in everything]).reshape(len(everything), -1)
     feasible = np.all(g <= 0.0, axis=1) & np.all(f < INFEASIBLE, axis=1)
     front = pareto_mask(f, feasible)
     titles = [f"{name} [{unit}]" if unit else name for name, unit in zip(problem.names, problem.units)]
     header = ["generation", "case", "status", *titles, *search.objectives, *(f"g_{n}" for n in search.constraint_names),
               "feasible", "pareto"]
     table = []
-    for k, (generation, case, objectives, constraints, row) in enumerate(everything):
-        values = [float(str(case.parameters[name]).split()[0]) for name in problem.names]
+    for k, (generation, case, x, objectives, constraints, row) in enumerate(everything):
+        values = [float(value) for value in x]  # in the parameters' written units, as proposed
         table.append([generation, case.name, row["status"], *values, *(v if v < INFEASIBLE else math.nan
                                                                        for v in objectives),
                       *(v if v < INFEASIBLE else math.nan for v in constraints), bool(feasible[k]), bool(front[k])])
